@@ -1,0 +1,8 @@
+"""Configuration: pydantic models, TOML loading and packing into the core's arrays."""
+
+from .load import ConfigError, builtin_names, load_scenario, load_vehicle
+from .models import Scenario, Vehicle
+from .pack import Packed, pack
+
+__all__ = ["ConfigError", "Packed", "Scenario", "Vehicle", "builtin_names", "load_scenario",
+           "load_vehicle", "pack"]

@@ -1,0 +1,266 @@
+"""Validated, frozen configuration: the vehicle and the scenario (TOML files, pydantic models).
+
+Every key has a default, so a file says only what differs; unknown keys, wrong types, NaN and
+out-of-range values are rejected (``ConfigError`` names the key, the value and the range).
+Units are in the key names; angles are degrees here and radians after packing.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+Pos = Annotated[float, Field(gt=0.0)]
+NonNeg = Annotated[float, Field(ge=0.0)]
+Unit = Annotated[float, Field(ge=0.0, le=1.0)]
+Multiplier = Annotated[float, Field(gt=0.0, le=10.0)]
+
+
+class Strict(BaseModel):
+    """Base: no unknown keys, no NaN or infinity, immutable."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+
+# ------------------------------------------------------------------------------ vehicle ----
+class MassProps(Strict):
+    m_kg: Pos
+    J_kgm2: tuple[Pos, Pos, Pos]
+
+
+class Geometry(Strict):
+    S_m2: Pos
+    b_m: Pos
+    c_A_m: Pos
+
+
+class Aero(Strict):
+    CL_0: float
+    CL_alpha: float
+    CL_delta_e: float
+    CD_0_gear_down: NonNeg
+    CD_0_gear_up: NonNeg
+    CD_K: NonNeg
+    Cm_0: float
+    Cm_alpha: float
+    Cm_delta_e: float
+    Cm_omega_z: float
+    CZ_beta: float
+    CZ_delta_r: float
+    Cmx_beta: float
+    Cmx_delta_a: float
+    Cmx_delta_r: float
+    Cmx_omega_x: float
+    Cmx_omega_y: float
+    Cmy_beta: float
+    Cmy_delta_r: float
+    Cmy_delta_a: float
+    Cmy_omega_x: float
+    Cmy_omega_y: float
+
+
+class Propulsion(Strict):
+    T_max_N: NonNeg
+    Isp_s: Pos
+    throttle_rate_per_s: Pos
+    throttle_tau_s: Pos
+
+
+class Gear(Strict):
+    a_n_m: Pos
+    a_m_m: Pos
+    h_1_m: Pos
+    h_2_m: Pos
+    b_w_m: Pos
+    C_s_per_deg: NonNeg
+    side_max: NonNeg
+    v_eps_friction_mps: Pos
+    v_slip_ref_mps: Pos
+    pitch_ground_deg: Annotated[float, Field(ge=-10.0, le=20.0)]
+    pitch_tail_strike_deg: Annotated[float, Field(gt=0.0, le=45.0)]
+    H_retract_m: NonNeg
+    H_recontact_tol_m: NonNeg
+
+    @model_validator(mode="after")
+    def _strike_above_ground(self) -> Gear:
+        if self.pitch_tail_strike_deg <= self.pitch_ground_deg:
+            raise ValueError(
+                f"pitch_tail_strike_deg = {self.pitch_tail_strike_deg} must exceed "
+                f"pitch_ground_deg = {self.pitch_ground_deg}")
+        return self
+
+
+class Actuator(Strict):
+    max_deg: Annotated[float, Field(gt=0.0, le=90.0)]
+    rate_deg_s: Pos
+    tau_s: Pos
+
+
+class Actuators(Strict):
+    elevator: Actuator
+    rudder: Actuator
+    aileron: Actuator
+    nose_wheel: Actuator
+
+
+class Vehicle(Strict):
+    """A vehicle. The numbers and their sources live in defaults/vehicle.toml; a user's vehicle
+    file is laid over that default, so it names only what differs."""
+
+    name: str
+    mass: MassProps
+    geometry: Geometry
+    aero: Aero
+    propulsion: Propulsion
+    gear: Gear
+    actuators: Actuators
+
+
+# ----------------------------------------------------------------------------- scenario ----
+Angle180 = Annotated[float, Field(ge=-180.0, le=180.0)]
+Angle90 = Annotated[float, Field(ge=-90.0, le=90.0)]
+
+
+class Initial(Strict):
+    """Initial state at brake release (or in the air when H_m > 0 or the gear is off)."""
+
+    V_mps: NonNeg = 0.0
+    H_m: NonNeg = 0.0
+    X_m: float = 0.0
+    Y_m: float = 0.0
+    pitch_deg: Angle90 | None = None      # default: the three-wheel attitude
+    yaw_deg: Angle180 = 0.0
+    roll_deg: Angle180 = 0.0
+    theta_deg: Angle90 = 0.0              # flight-path angle of the initial velocity
+    psi_V_deg: Angle180 | None = None     # heading of the initial velocity; default: yaw
+    omega_deg_s: tuple[float, float, float] = (0.0, 0.0, 0.0)  # omega_x, omega_y, omega_z
+    throttle: Unit | None = None          # default: the throttle schedule at t = 0
+
+
+class MassOverride(Strict):
+    m_kg: Pos | None = None
+    J_kgm2: tuple[Pos, Pos, Pos] | None = None
+
+
+class Forces(Strict):
+    gravity: bool = True
+    aero: bool = True
+    thrust: bool = True
+    gear: bool = True
+
+
+class Uncertainty(Strict):
+    lift: Multiplier = 1.0
+    drag: Multiplier = 1.0
+    pitch_moment: Multiplier = 1.0
+
+
+class GroundEffect(Strict):
+    delta: Annotated[float, Field(ge=-0.9, le=2.0)] = 0.15
+    H_ge_m: Pos = 20.0
+
+
+class Wind(Strict):
+    crosswind_mps: Annotated[float, Field(ge=-50.0, le=50.0)] = 0.0
+    crosswind_onset_H_m: NonNeg = 20.0
+
+
+class Runway(Strict):
+    length_m: Pos = 5000.0
+    width_m: Pos = 45.0
+    elevation_m: Annotated[float, Field(ge=-500.0, le=5000.0)] = 0.0
+    mu: Annotated[float, Field(ge=0.0, le=1.0)] = 0.02
+
+
+class Environment(Strict):
+    g_mps2: Pos = 9.8
+
+
+class Schedule(Strict):
+    """A piecewise-linear schedule; held constant beyond its first and last breakpoints."""
+
+    x: tuple[float, ...]
+    y: tuple[float, ...]
+
+    @model_validator(mode="after")
+    def _monotonic(self) -> Schedule:
+        if len(self.x) == 0 or len(self.x) != len(self.y):
+            raise ValueError(f"x and y need the same, non-zero length (got {len(self.x)} and "
+                             f"{len(self.y)})")
+        if any(b <= a for a, b in zip(self.x, self.x[1:])):
+            raise ValueError(f"x must increase strictly (got {list(self.x)})")
+        return self
+
+
+class ThrottleSchedule(Schedule):
+    """Throttle [0, 1] against time t_s."""
+
+    x: tuple[NonNeg, ...] = (0.0,)
+    y: tuple[Unit, ...] = (0.8,)
+
+
+class ElevatorSchedule(Schedule):
+    """Elevator [deg] against ``by``: speed V_mps or time t_s."""
+
+    by: Literal["V_mps", "t_s"] = "V_mps"
+    x: tuple[float, ...] = (0.0,)
+    y: tuple[Angle90, ...] = (0.0,)
+
+
+class PitchHold(Strict):
+    """PID on pitch that takes over the elevator once the pitch first reaches engage_deg."""
+
+    enabled: bool = False
+    target_deg: Angle90 = 13.0
+    engage_deg: Angle90 = 12.0
+    kp: NonNeg = 3.0   # deg of elevator per deg of pitch error
+    ki: NonNeg = 0.5   # deg/s per deg
+    kd: NonNeg = 2.0   # deg per deg/s of pitch rate
+
+
+class Control(Strict):
+    mode: Literal["open-loop"] = "open-loop"
+    period_s: Pos = 0.01
+    throttle: ThrottleSchedule = ThrottleSchedule()
+    elevator: ElevatorSchedule = ElevatorSchedule()
+    pitch_hold: PitchHold = PitchHold()
+
+
+class Run(Strict):
+    t_end_s: Annotated[float, Field(gt=0.0, le=3600.0)] = 200.0
+    dt_s: Annotated[float, Field(gt=0.0, le=0.1)] = 0.01
+    stop_at_H_m: Pos = 500.0
+
+    @model_validator(mode="after")
+    def _enough_steps(self) -> Run:
+        if self.t_end_s / self.dt_s > 5.0e6:
+            raise ValueError(f"t_end_s / dt_s = {self.t_end_s / self.dt_s:.3g} steps is over "
+                             "the 5e6 limit")
+        return self
+
+
+class Scenario(Strict):
+    """A scenario file: the vehicle, where it starts, what acts on it, how it is flown."""
+
+    name: str = "scenario"
+    description: str = ""
+    vehicle: str = "default"
+    initial: Initial = Initial()
+    mass: MassOverride = MassOverride()
+    forces: Forces = Forces()
+    uncertainty: Uncertainty = Uncertainty()
+    ground_effect: GroundEffect = GroundEffect()
+    wind: Wind = Wind()
+    runway: Runway = Runway()
+    environment: Environment = Environment()
+    control: Control = Control()
+    run: Run = Run()
+
+    @model_validator(mode="after")
+    def _control_period(self) -> Scenario:
+        ratio = self.control.period_s / self.run.dt_s
+        if ratio < 1.0 - 1e-9 or abs(ratio - round(ratio)) > 1e-6:
+            raise ValueError(f"control.period_s = {self.control.period_s} must be a whole "
+                             f"multiple of run.dt_s = {self.run.dt_s}")
+        return self

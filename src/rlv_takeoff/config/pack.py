@@ -1,0 +1,139 @@
+"""Packing validated configuration into the core's flat arrays: units and names are converted
+here, once (degrees -> radians, per-degree -> per-radian, booleans -> 1.0/0.0)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..core import layout as lay
+from ..core.frames import quat_from_euler
+from .load import ConfigError
+from .models import Scenario, Vehicle
+
+RAD = math.pi / 180.0
+
+
+@dataclass(frozen=True)
+class Packed:
+    """Everything one compiled run needs: parameters, tables, initial state and mode."""
+
+    p: np.ndarray
+    tab: np.ndarray
+    x0: np.ndarray
+    d0: np.ndarray
+
+
+def _params(s: Scenario, v: Vehicle, tables: dict[str, float]) -> np.ndarray:
+    J = s.mass.J_kgm2 or v.mass.J_kgm2
+    a, g, act = v.aero, v.gear, v.actuators
+    hold = s.control.pitch_hold
+    values = {
+        "J_x": J[0], "J_y": J[1], "J_z": J[2],
+        "S": v.geometry.S_m2, "b": v.geometry.b_m, "c_A": v.geometry.c_A_m,
+        "CL_0": a.CL_0, "CL_alpha": a.CL_alpha, "CL_delta_e": a.CL_delta_e,
+        "CD_0_gear_down": a.CD_0_gear_down, "CD_0_gear_up": a.CD_0_gear_up, "CD_K": a.CD_K,
+        "Cm_0": a.Cm_0, "Cm_alpha": a.Cm_alpha, "Cm_delta_e": a.Cm_delta_e,
+        "Cm_omega_z": a.Cm_omega_z, "CZ_beta": a.CZ_beta, "CZ_delta_r": a.CZ_delta_r,
+        "Cmx_beta": a.Cmx_beta, "Cmx_delta_a": a.Cmx_delta_a, "Cmx_delta_r": a.Cmx_delta_r,
+        "Cmx_omega_x": a.Cmx_omega_x, "Cmx_omega_y": a.Cmx_omega_y,
+        "Cmy_beta": a.Cmy_beta, "Cmy_delta_r": a.Cmy_delta_r, "Cmy_delta_a": a.Cmy_delta_a,
+        "Cmy_omega_x": a.Cmy_omega_x, "Cmy_omega_y": a.Cmy_omega_y,
+        "k_L": s.uncertainty.lift, "k_D": s.uncertainty.drag,
+        "k_M": s.uncertainty.pitch_moment,
+        "ge_delta": s.ground_effect.delta, "ge_H": s.ground_effect.H_ge_m,
+        "T_max": v.propulsion.T_max_N, "Isp": v.propulsion.Isp_s,
+        "throttle_rate": v.propulsion.throttle_rate_per_s,
+        "throttle_tau": v.propulsion.throttle_tau_s,
+        "g": s.environment.g_mps2, "runway_elevation": s.runway.elevation_m,
+        "runway_length": s.runway.length_m, "runway_width": s.runway.width_m,
+        "crosswind": s.wind.crosswind_mps, "crosswind_onset_H": s.wind.crosswind_onset_H_m,
+        "a_n": g.a_n_m, "a_m": g.a_m_m, "h_1": g.h_1_m, "h_2": g.h_2_m, "b_w": g.b_w_m,
+        "mu": s.runway.mu, "C_s": g.C_s_per_deg / RAD, "side_max": g.side_max,
+        "v_eps_friction": g.v_eps_friction_mps, "v_slip_ref": g.v_slip_ref_mps,
+        "pitch_ground": g.pitch_ground_deg * RAD,
+        "pitch_tail_strike": g.pitch_tail_strike_deg * RAD,
+        "H_gear_retract": g.H_retract_m, "H_recontact_tol": g.H_recontact_tol_m,
+        "on_gravity": float(s.forces.gravity), "on_aero": float(s.forces.aero),
+        "on_thrust": float(s.forces.thrust), "on_gear": float(s.forces.gear),
+        "dt": s.run.dt_s, "t_end": s.run.t_end_s, "H_stop": s.run.stop_at_H_m,
+        "control_period": s.control.period_s,
+        "elev_by_speed": float(s.control.elevator.by == "V_mps"),
+        "hold_on": float(hold.enabled), "hold_target": hold.target_deg * RAD,
+        "hold_engage": hold.engage_deg * RAD, "hold_kp": hold.kp,
+        "hold_ki": hold.ki, "hold_kd": hold.kd,  # gains are deg/deg: the same in radians
+    }
+    for prefix, name in (("de", "elevator"), ("dr", "rudder"), ("da", "aileron"),
+                         ("dnw", "nose_wheel")):
+        one = getattr(act, name)
+        values[f"{prefix}_max"] = one.max_deg * RAD
+        values[f"{prefix}_rate"] = one.rate_deg_s * RAD
+        values[f"{prefix}_tau"] = one.tau_s
+    values.update(tables)
+    missing = set(lay.PARAM_NAMES) - set(values)
+    if missing:  # a layout name without a value is a programming error, not a user one
+        raise RuntimeError(f"parameters not packed: {sorted(missing)}")
+    return np.array([float(values[n]) for n in lay.PARAM_NAMES])
+
+
+def _tables(s: Scenario) -> tuple[np.ndarray, dict[str, float]]:
+    parts, offsets, n = [], {}, 0
+    thr, elev = s.control.throttle, s.control.elevator
+    for key, xs, ys in (("thr", thr.x, thr.y),
+                        ("elev", elev.x, tuple(y * RAD for y in elev.y))):
+        offsets[f"{key}_off"], offsets[f"{key}_n"] = float(n), float(len(xs))
+        parts += [np.asarray(xs, float), np.asarray(ys, float)]
+        n += 2 * len(xs)
+    return np.concatenate(parts), offsets
+
+
+def _initial(s: Scenario, v: Vehicle) -> tuple[np.ndarray, np.ndarray]:
+    ini, g = s.initial, v.gear
+    on_ground = s.forces.gear and ini.H_m == 0.0
+    pitch = g.pitch_ground_deg if ini.pitch_deg is None else ini.pitch_deg
+    if on_ground:
+        if pitch < g.pitch_ground_deg - 1e-9 or pitch >= g.pitch_tail_strike_deg:
+            raise ConfigError(
+                f"initial.pitch_deg = {pitch}: on the runway (H_m = 0) the pitch must lie in "
+                f"[{g.pitch_ground_deg}, {g.pitch_tail_strike_deg}) deg")
+        for key, value in (("roll_deg", ini.roll_deg), ("theta_deg", ini.theta_deg)):
+            if value != 0.0:
+                raise ConfigError(f"initial.{key} = {value}: must be 0 on the runway (H_m = 0)")
+        if any(w != 0.0 for w in ini.omega_deg_s):
+            raise ConfigError(f"initial.omega_deg_s = {list(ini.omega_deg_s)}: must be zero on "
+                              "the runway (H_m = 0)")
+    phase = lay.PHASE_AIRBORNE
+    if on_ground:
+        phase = (lay.PHASE_THREE_WHEEL if abs(pitch - g.pitch_ground_deg) < 1e-9
+                 else lay.PHASE_TWO_WHEEL)
+    x0 = np.zeros(lay.N_X)
+    psi_V = (ini.yaw_deg if ini.psi_V_deg is None else ini.psi_V_deg) * RAD
+    th = ini.theta_deg * RAD
+    x0[lay.X_X], x0[lay.X_H], x0[lay.X_Y] = ini.X_m, ini.H_m, ini.Y_m
+    x0[lay.X_VX] = ini.V_mps * math.cos(th) * math.cos(psi_V)
+    x0[lay.X_VY] = ini.V_mps * math.sin(th)
+    x0[lay.X_VZ] = -ini.V_mps * math.cos(th) * math.sin(psi_V)
+    x0[lay.X_Q0:lay.X_Q3 + 1] = quat_from_euler(ini.yaw_deg * RAD, pitch * RAD,
+                                                ini.roll_deg * RAD)
+    x0[lay.X_WX:lay.X_WZ + 1] = np.asarray(ini.omega_deg_s) * RAD
+    x0[lay.X_M] = s.mass.m_kg or v.mass.m_kg
+    thr, elev = s.control.throttle, s.control.elevator
+    x0[lay.X_THR] = ini.throttle if ini.throttle is not None else thr.y[0]
+    e0 = np.interp(ini.V_mps if elev.by == "V_mps" else 0.0, elev.x, elev.y)
+    lim = v.actuators.elevator.max_deg
+    x0[lay.X_DE] = min(lim, max(-lim, e0)) * RAD
+    d0 = np.zeros(lay.N_D)
+    d0[lay.D_PHASE] = phase
+    d0[lay.D_GEAR_DOWN] = float(ini.H_m <= g.H_retract_m)
+    d0[lay.D_WIND_ON] = float(s.wind.crosswind_mps == 0.0 or s.wind.crosswind_onset_H_m <= ini.H_m)
+    return x0, d0
+
+
+def pack(scenario: Scenario, vehicle: Vehicle) -> Packed:
+    """The arrays of one run of ``scenario`` with ``vehicle``."""
+    tab, offsets = _tables(scenario)
+    p = _params(scenario, vehicle, offsets)
+    x0, d0 = _initial(scenario, vehicle)
+    return Packed(p=p, tab=tab, x0=x0, d0=d0)

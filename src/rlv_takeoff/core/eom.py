@@ -1,0 +1,114 @@
+"""derivatives(): the vehicle's equations of motion (the paper's (1), MODEL.md §2) in the
+non-singular integrated state of ``layout``.
+
+Order of the models, fixed: attitude -> wind and air data -> atmosphere -> aerodynamics ->
+propulsion -> gravity -> gyroscopic terms -> landing gear (constraint forces of the phase) ->
+translational and rotational dynamics -> quaternion kinematics -> mass flow -> actuators.
+The translational dynamics are Newton's law for the earth-frame ground velocity; rotational
+ones are (1)'s Euler equations with diagonal inertia. Aerodynamic angles and dynamic pressure
+use the air-relative velocity, kinematics the ground velocity.
+"""
+
+import math
+
+from .._jit import njit
+from .actuators import actuator_rate
+from .aero import forces_moments, ground_effect
+from .atmosphere import isa
+from .frames import (
+    aero_angles, dcm_bg, euler_from_dcm, path_angles, quat_rate, to_body, to_earth,
+    velocity_bank, wind_axes,
+)
+from .gear import gear_loads
+from .layout import (
+    A_ALPHA, A_BETA, A_D, A_F_SIDE, A_GAMMA_V, A_K_GE, A_L, A_MX_AERO, A_MY_AERO, A_MZ_AERO,
+    A_P_ML, A_P_MR, A_P_N, A_PITCH, A_PSI_V, A_Q_BAR, A_Q_FRICTION, A_ROLL, A_T, A_THETA, A_V,
+    A_V_AIR, A_WIND_Z, A_YAW, A_Z, D_GEAR_DOWN, D_PHASE, P_DA_MAX, P_DA_RATE, P_DA_TAU,
+    P_DE_MAX, P_DE_RATE, P_DE_TAU, P_DNW_MAX, P_DNW_RATE, P_DNW_TAU, P_DR_MAX, P_DR_RATE,
+    P_DR_TAU, P_G, P_J_X, P_J_Y, P_J_Z, P_ON_AERO, P_ON_GRAVITY, P_RWY_ELEV, P_THR_RATE,
+    P_THR_TAU, PHASE_AIRBORNE, PHASE_THREE_WHEEL, U_DA, U_DE, U_DNW, U_DR, U_THR, X_DA, X_DE,
+    X_DNW, X_DR, X_H, X_M, X_Q0, X_Q1, X_Q2, X_Q3, X_THR, X_VX, X_VY, X_VZ, X_WX, X_WY, X_WZ,
+    X_X, X_Y,
+)
+from .propulsion import thrust
+from .wind import wind_earth
+
+
+@njit
+def derivatives(x, u, d, p, xdot, aux):
+    """Fill ``xdot`` = dx/dt and ``aux`` (air data, forces, support loads) at state ``x``,
+    commands ``u`` and discrete state ``d`` (phase, gear, wind)."""
+    phase = d[D_PHASE]
+    C = dcm_bg(x[X_Q0], x[X_Q1], x[X_Q2], x[X_Q3])
+    psi, pitch, roll = euler_from_dcm(C)
+    vx, vy, vz = x[X_VX], x[X_VY], x[X_VZ]
+    wx, wy, wz = x[X_WX], x[X_WY], x[X_WZ]
+    m, H = x[X_M], x[X_H]
+    Jx, Jy, Jz = p[P_J_X], p[P_J_Y], p[P_J_Z]
+
+    # air data: air-relative velocity in body axes
+    gx, gy, gz = wind_earth(p, d)
+    V_a, alpha, beta = aero_angles(*to_body(C, vx - gx, vy - gy, vz - gz))
+    if V_a <= 0.0:  # no airflow: report the angles of the body against the ground heading
+        _, alpha, beta = aero_angles(*to_body(C, math.cos(psi), 0.0, -math.sin(psi)))
+    rho, _ = isa(p[P_RWY_ELEV] + H)
+    k_ge = ground_effect(p, H)
+    L, D, Z, Mx, My, Mz = forces_moments(
+        p, rho, V_a, alpha, beta, wx, wy, wz, x[X_DE], x[X_DR], x[X_DA], d[D_GEAR_DOWN], k_ge)
+    on = p[P_ON_AERO]
+    L, D, Z, Mx, My, Mz = on * L, on * D, on * Z, on * Mx, on * My, on * Mz
+    T, mdot = thrust(p, x[X_THR])
+
+    # body force of aerodynamics and thrust, in the earth frame, plus gravity
+    xa, ya, za = wind_axes(alpha, beta)
+    Fx, Fy, Fz = to_earth(C, -D * xa[0] + L * ya[0] + Z * za[0] + T,
+                          -D * xa[1] + L * ya[1] + Z * za[1],
+                          -D * xa[2] + L * ya[2] + Z * za[2])
+    Fy -= p[P_ON_GRAVITY] * m * p[P_G]
+    Mx_o = Mx + (Jy - Jz) * wy * wz
+    My_o = My + (Jz - Jx) * wx * wz
+    Mz_o = Mz + (Jx - Jy) * wx * wy
+
+    # landing gear: constraint forces of the phase
+    ub, vb, wb = to_body(C, vx, vy, vz)
+    pitch_rate = wy * math.sin(roll) + wz * math.cos(roll)
+    P_n, P_ml, P_mr, F_long, F_side, Mgx, Mgy, Mgz = gear_loads(
+        p, phase, ub, vb, wb, wx, wy, wz, x[X_DNW], pitch, pitch_rate, Fy, Mx_o, My_o, Mz_o)
+    cpsi, spsi = math.cos(psi), math.sin(psi)
+    Fx += F_long * cpsi + F_side * spsi
+    Fy += P_n + P_ml + P_mr
+    Fz += -F_long * spsi + F_side * cpsi
+
+    xdot[X_X], xdot[X_H], xdot[X_Y] = vx, vy, vz
+    xdot[X_VX], xdot[X_VY], xdot[X_VZ] = Fx / m, Fy / m, Fz / m
+    xdot[X_WX] = (Mx_o + Mgx) / Jx
+    xdot[X_WY] = (My_o + Mgy) / Jy
+    xdot[X_WZ] = (Mz_o + Mgz) / Jz
+    if phase != PHASE_AIRBORNE:  # the constraints hold exactly, not to rounding
+        xdot[X_VY] = 0.0
+        if phase == PHASE_THREE_WHEEL:
+            xdot[X_WZ] = 0.0
+    (xdot[X_Q0], xdot[X_Q1], xdot[X_Q2], xdot[X_Q3]) = quat_rate(
+        x[X_Q0], x[X_Q1], x[X_Q2], x[X_Q3], wx, wy, wz)
+    xdot[X_M] = mdot
+    xdot[X_DE] = actuator_rate(x[X_DE], u[U_DE], -p[P_DE_MAX], p[P_DE_MAX], p[P_DE_RATE],
+                               p[P_DE_TAU])
+    xdot[X_DR] = actuator_rate(x[X_DR], u[U_DR], -p[P_DR_MAX], p[P_DR_MAX], p[P_DR_RATE],
+                               p[P_DR_TAU])
+    xdot[X_DA] = actuator_rate(x[X_DA], u[U_DA], -p[P_DA_MAX], p[P_DA_MAX], p[P_DA_RATE],
+                               p[P_DA_TAU])
+    xdot[X_DNW] = actuator_rate(x[X_DNW], u[U_DNW], -p[P_DNW_MAX], p[P_DNW_MAX],
+                                p[P_DNW_RATE], p[P_DNW_TAU])
+    xdot[X_THR] = actuator_rate(x[X_THR], u[U_THR], 0.0, 1.0, p[P_THR_RATE], p[P_THR_TAU])
+
+    V, theta, psi_V = path_angles(vx, vy, vz, psi)
+    aux[A_V], aux[A_THETA], aux[A_PSI_V] = V, theta, psi_V
+    aux[A_ALPHA], aux[A_BETA], aux[A_V_AIR] = alpha, beta, V_a
+    aux[A_GAMMA_V] = velocity_bank(C, alpha, beta, theta, psi_V)
+    aux[A_Q_BAR] = 0.5 * rho * V_a * V_a
+    aux[A_PITCH], aux[A_YAW], aux[A_ROLL] = pitch, psi, roll
+    aux[A_L], aux[A_D], aux[A_Z], aux[A_T] = L, D, Z, T
+    aux[A_P_N], aux[A_P_ML], aux[A_P_MR] = P_n, P_ml, P_mr
+    aux[A_Q_FRICTION], aux[A_F_SIDE] = -F_long, F_side
+    aux[A_K_GE], aux[A_WIND_Z] = k_ge, gz
+    aux[A_MX_AERO], aux[A_MY_AERO], aux[A_MZ_AERO] = Mx, My, Mz

@@ -1,0 +1,88 @@
+"""Landing gear on the runway: quasi-static support forces (2)-(3), friction (4)-(6) and the tyre
+side force of MODEL.md §4, solved as the constraint forces of the ground phase.
+
+Wheel sets sit at r_n = (a_n, -h_1, 0), r_ml = (-a_m, -h_2, -b_w/2), r_mr = (-a_m, -h_2, b_w/2)
+in body axes, with constant lever arms as in the paper. Per unit load P, a wheel set pushes
+up (earth y_g), rubs back with mu*s (s a smooth sign of its rolling speed) and sideways with the
+tyre force f = clip(-C_s * slip, +-side_max); its body moment is r x F, which reproduces the
+printed (3) and (6) with theta_L = 0. Every gear force is linear in its P, so the supports that
+hold the constraints of a phase are one linear solve:
+- three-wheel: H'' = 0, omega_z' = 0 and wings level (gamma'' = 0);
+- two-wheel: P_n = 0, H'' = 0 and wings level (pitch is free);
+- airborne: no gear forces.
+"""
+
+import math
+
+from .._jit import njit
+from .layout import (
+    P_A_M, P_A_N, P_B_W, P_C_S, P_H_1, P_H_2, P_J_X, P_J_Y, P_MU, P_SIDE_MAX, P_V_EPS_FRIC,
+    P_V_SLIP_REF, PHASE_THREE_WHEEL, PHASE_TWO_WHEEL,
+)
+
+
+@njit
+def _wheel(p, x, y, z, ub, vb, wb, wx, wy, wz, steer):
+    """Friction and side force per unit load of one wheel set at body position (x, y, z)."""
+    v_long = ub + wy * z - wz * y            # body x component of v + omega x r
+    v_lat = wb + wx * y - wy * x             # body z component
+    eps = p[P_V_EPS_FRIC]
+    fr = p[P_MU] * v_long / math.sqrt(v_long * v_long + eps * eps)
+    ref = p[P_V_SLIP_REF]
+    slip = math.atan2(v_lat, math.sqrt(v_long * v_long + ref * ref)) - steer
+    side = min(p[P_SIDE_MAX], max(-p[P_SIDE_MAX], -p[P_C_S] * slip))
+    return fr, side
+
+
+@njit
+def _unit_moment(x, y, z, fr, side):
+    """r x (-fr, 1, side): body moment per unit load."""
+    return y * side - z, -z * fr - x * side, x + y * fr
+
+
+@njit
+def gear_loads(p, phase, ub, vb, wb, wx, wy, wz, steer, pitch, pitch_rate,
+               Fy_other, Mx_other, My_other, Mz_other):
+    """Support forces and the resulting gear force (ground-plane axes) and body moment.
+
+    ``ub, vb, wb`` is the ground velocity in body axes; ``*_other`` are the vertical earth force
+    and the body moments (gyroscopic terms included) of everything but the gear. Returns
+    (P_n, P_ml, P_mr, F_long, F_side, M_x, M_y, M_z): F_long along the heading (negative:
+    friction), F_side to the right in the ground plane; the vertical gear force is the sum of P.
+    """
+    if phase != PHASE_THREE_WHEEL and phase != PHASE_TWO_WHEEL:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    a_n, a_m, h1, h2, hb = p[P_A_N], p[P_A_M], p[P_H_1], p[P_H_2], 0.5 * p[P_B_W]
+    fr_n, s_n = _wheel(p, a_n, -h1, 0.0, ub, vb, wb, wx, wy, wz, steer)
+    fr_l, s_l = _wheel(p, -a_m, -h2, -hb, ub, vb, wb, wx, wy, wz, 0.0)
+    fr_r, s_r = _wheel(p, -a_m, -h2, hb, ub, vb, wb, wx, wy, wz, 0.0)
+    mx_n, my_n, mz_n = _unit_moment(a_n, -h1, 0.0, fr_n, s_n)
+    mx_l, my_l, mz_l = _unit_moment(-a_m, -h2, -hb, fr_l, s_l)
+    mx_r, my_r, mz_r = _unit_moment(-a_m, -h2, hb, fr_r, s_r)
+    # wings level: gamma'' = omega_x' - tan(pitch) omega_y' - sec^2(pitch) pitch' omega_y = 0
+    t = math.tan(pitch)
+    Jx, Jy = p[P_J_X], p[P_J_Y]
+    c_n = mx_n / Jx - t * my_n / Jy
+    c_l = mx_l / Jx - t * my_l / Jy
+    c_r = mx_r / Jx - t * my_r / Jy
+    rhs_c = -(Mx_other / Jx - t * My_other / Jy - pitch_rate * wy / (math.cos(pitch) ** 2))
+    rhs_a = -Fy_other
+    if phase == PHASE_THREE_WHEEL:
+        rhs_b = -Mz_other  # omega_z' = 0
+        det = (mz_l * c_r - mz_r * c_l) - (mz_n * c_r - mz_r * c_n) + (mz_n * c_l - mz_l * c_n)
+        P_n = (rhs_a * (mz_l * c_r - mz_r * c_l) - (rhs_b * c_r - mz_r * rhs_c)
+               + (rhs_b * c_l - mz_l * rhs_c)) / det
+        P_ml = ((rhs_b * c_r - mz_r * rhs_c) - rhs_a * (mz_n * c_r - mz_r * c_n)
+                + (mz_n * rhs_c - rhs_b * c_n)) / det
+        P_mr = rhs_a - P_n - P_ml
+    else:
+        P_n = 0.0
+        det = c_r - c_l
+        P_ml = (rhs_a * c_r - rhs_c) / det
+        P_mr = rhs_a - P_ml
+    F_long = -(P_n * fr_n + P_ml * fr_l + P_mr * fr_r)
+    F_side = P_n * s_n + P_ml * s_l + P_mr * s_r
+    return (P_n, P_ml, P_mr, F_long, F_side,
+            P_n * mx_n + P_ml * mx_l + P_mr * mx_r,
+            P_n * my_n + P_ml * my_l + P_mr * my_r,
+            P_n * mz_n + P_ml * mz_l + P_mr * mz_r)

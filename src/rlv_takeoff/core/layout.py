@@ -1,0 +1,147 @@
+"""The one table of names: indices of the state, command, parameter, auxiliary and log arrays.
+
+Everything in ``core`` is a flat float64 array indexed by these constants (MODEL.md §1 axes:
+x_g downrange, y_g up, z_g right; body x forward, y up, z right).
+"""
+
+import math
+
+# --- integrated state x -------------------------------------------------------------------
+# Earth-frame position and velocity, attitude quaternion (earth -> body, Hamilton), body rates,
+# mass, and the actuator/engine states. Non-singular at V = 0 and at any attitude.
+STATE_NAMES = (
+    "X", "H", "Y",            # x_g, y_g, z_g position [m]
+    "v_xg", "v_yg", "v_zg",   # ground velocity in the earth frame [m/s]
+    "q0", "q1", "q2", "q3",   # attitude quaternion
+    "omega_x", "omega_y", "omega_z",  # body rates: roll, yaw, pitch [rad/s]
+    "m",                      # mass [kg]
+    "delta_e", "delta_r", "delta_a", "delta_nw",  # actual deflections [rad]
+    "throttle",               # actual throttle [-]
+)
+(X_X, X_H, X_Y, X_VX, X_VY, X_VZ, X_Q0, X_Q1, X_Q2, X_Q3,
+ X_WX, X_WY, X_WZ, X_M, X_DE, X_DR, X_DA, X_DNW, X_THR) = range(len(STATE_NAMES))
+N_X = len(STATE_NAMES)
+
+# --- commands u (held over a control period) ----------------------------------------------
+COMMAND_NAMES = ("delta_e_cmd", "delta_r_cmd", "delta_a_cmd", "delta_nw_cmd", "throttle_cmd")
+(U_DE, U_DR, U_DA, U_DNW, U_THR) = range(len(COMMAND_NAMES))
+N_U = len(COMMAND_NAMES)
+
+# --- discrete state d ----------------------------------------------------------------------
+DISCRETE_NAMES = ("phase", "gear_down", "wind_on")
+(D_PHASE, D_GEAR_DOWN, D_WIND_ON) = range(len(DISCRETE_NAMES))
+N_D = len(DISCRETE_NAMES)
+PHASE_THREE_WHEEL, PHASE_TWO_WHEEL, PHASE_AIRBORNE = 3.0, 2.0, 1.0
+
+# --- parameters p --------------------------------------------------------------------------
+PARAM_NAMES = (
+    # mass properties and reference geometry
+    "J_x", "J_y", "J_z", "S", "b", "c_A",
+    # aerodynamics (MODEL.md §3), per rad, rates non-dimensional
+    "CL_0", "CL_alpha", "CL_delta_e", "CD_0_gear_down", "CD_0_gear_up", "CD_K",
+    "Cm_0", "Cm_alpha", "Cm_delta_e", "Cm_omega_z",
+    "CZ_beta", "CZ_delta_r",
+    "Cmx_beta", "Cmx_delta_a", "Cmx_delta_r", "Cmx_omega_x", "Cmx_omega_y",
+    "Cmy_beta", "Cmy_delta_r", "Cmy_delta_a", "Cmy_omega_x", "Cmy_omega_y",
+    # uncertainty multipliers and ground effect (MODEL.md §3, §5)
+    "k_L", "k_D", "k_M", "ge_delta", "ge_H",
+    # propulsion
+    "T_max", "Isp", "throttle_rate", "throttle_tau",
+    # environment
+    "g", "runway_elevation", "runway_length", "runway_width",
+    "crosswind", "crosswind_onset_H",
+    # landing gear (MODEL.md §4)
+    "a_n", "a_m", "h_1", "h_2", "b_w", "mu", "C_s", "side_max", "v_eps_friction",
+    "v_slip_ref", "pitch_ground", "pitch_tail_strike", "H_gear_retract", "H_recontact_tol",
+    # actuators: position limit [rad], rate limit [rad/s], lag [s]
+    "de_max", "de_rate", "de_tau", "dr_max", "dr_rate", "dr_tau",
+    "da_max", "da_rate", "da_tau", "dnw_max", "dnw_rate", "dnw_tau",
+    # force switches (1.0 on, 0.0 off)
+    "on_gravity", "on_aero", "on_thrust", "on_gear",
+    # run control
+    "dt", "t_end", "H_stop", "control_period",
+    # open-loop control law (core/openloop.py); schedules live in the table array
+    "thr_off", "thr_n", "elev_off", "elev_n", "elev_by_speed",
+    "hold_on", "hold_target", "hold_engage", "hold_kp", "hold_ki", "hold_kd",
+)
+(P_J_X, P_J_Y, P_J_Z, P_S, P_B, P_C_A,
+ P_CL_0, P_CL_ALPHA, P_CL_DE, P_CD_0_DOWN, P_CD_0_UP, P_CD_K,
+ P_CM_0, P_CM_ALPHA, P_CM_DE, P_CM_WZ,
+ P_CZ_BETA, P_CZ_DR,
+ P_CMX_BETA, P_CMX_DA, P_CMX_DR, P_CMX_WX, P_CMX_WY,
+ P_CMY_BETA, P_CMY_DR, P_CMY_DA, P_CMY_WX, P_CMY_WY,
+ P_K_L, P_K_D, P_K_M, P_GE_DELTA, P_GE_H,
+ P_T_MAX, P_ISP, P_THR_RATE, P_THR_TAU,
+ P_G, P_RWY_ELEV, P_RWY_LENGTH, P_RWY_WIDTH,
+ P_CROSSWIND, P_CROSSWIND_ONSET_H,
+ P_A_N, P_A_M, P_H_1, P_H_2, P_B_W, P_MU, P_C_S, P_SIDE_MAX, P_V_EPS_FRIC,
+ P_V_SLIP_REF, P_PITCH_GROUND, P_PITCH_TAIL, P_H_RETRACT, P_H_RECONTACT_TOL,
+ P_DE_MAX, P_DE_RATE, P_DE_TAU, P_DR_MAX, P_DR_RATE, P_DR_TAU,
+ P_DA_MAX, P_DA_RATE, P_DA_TAU, P_DNW_MAX, P_DNW_RATE, P_DNW_TAU,
+ P_ON_GRAVITY, P_ON_AERO, P_ON_THRUST, P_ON_GEAR,
+ P_DT, P_T_END, P_H_STOP, P_CONTROL_PERIOD,
+ P_THR_OFF, P_THR_N, P_ELEV_OFF, P_ELEV_N, P_ELEV_BY_SPEED,
+ P_HOLD_ON, P_HOLD_TARGET, P_HOLD_ENGAGE, P_HOLD_KP, P_HOLD_KI, P_HOLD_KD,
+ ) = range(len(PARAM_NAMES))
+N_P = len(PARAM_NAMES)
+
+# --- auxiliary outputs of the derivative function ------------------------------------------
+AUX_NAMES = (
+    "V", "theta", "psi_V", "alpha", "beta", "gamma_V", "V_air", "q_bar",
+    "pitch", "yaw", "roll", "L", "D", "Z", "T", "P_n", "P_ml", "P_mr",
+    "Q_friction", "F_side", "k_ge", "wind_z", "M_x_aero", "M_y_aero", "M_z_aero",
+)
+(A_V, A_THETA, A_PSI_V, A_ALPHA, A_BETA, A_GAMMA_V, A_V_AIR, A_Q_BAR,
+ A_PITCH, A_YAW, A_ROLL, A_L, A_D, A_Z, A_T, A_P_N, A_P_ML, A_P_MR,
+ A_Q_FRICTION, A_F_SIDE, A_K_GE, A_WIND_Z, A_MX_AERO, A_MY_AERO, A_MZ_AERO,
+ ) = range(len(AUX_NAMES))
+N_A = len(AUX_NAMES)
+
+# --- open-loop controller memory ------------------------------------------------------------
+CTRL_NAMES = ("hold_engaged", "hold_integral")
+(C_HOLD_ENGAGED, C_HOLD_INTEGRAL) = range(len(CTRL_NAMES))
+N_C = len(CTRL_NAMES)
+
+# --- events ----------------------------------------------------------------------------------
+# g >= 0 is the normal side; an event fires when g crosses to < 0 inside a step.
+EVENT_NAMES = (
+    "nose_wheel_liftoff", "liftoff", "nose_wheel_touchdown", "tail_strike",
+    "runway_excursion", "runway_overrun", "ground_contact_after_liftoff", "safe_altitude",
+    "gear_retracted", "crosswind_onset",
+)
+(E_NOSE_LIFT, E_LIFTOFF, E_NOSE_DOWN, E_TAIL_STRIKE, E_EXCURSION, E_OVERRUN,
+ E_RECONTACT, E_SAFE_H, E_GEAR_UP, E_WIND_ON) = range(len(EVENT_NAMES))
+N_E = len(EVENT_NAMES)
+# run status codes beyond the event codes
+S_RUNNING, S_TIME_LIMIT, S_NONFINITE, S_LOG_FULL = -1, N_E, N_E + 1, N_E + 2
+STATUS_NAMES = {S_TIME_LIMIT: "time_limit", S_NONFINITE: "non_finite_state",
+                S_LOG_FULL: "log_full"}
+STATUS_NAMES.update(enumerate(EVENT_NAMES))
+# event record columns
+EVENT_COLUMNS = ("code", "t", "V", "X", "Y", "H", "pitch")
+N_EV_COL = len(EVENT_COLUMNS)
+
+# --- log channels: (column name, scale from the SI/radian value in the log) -----------------
+_DEG = 180.0 / math.pi
+LOG_COLUMNS = (
+    ("t_s", 1.0), ("X_m", 1.0), ("Y_m", 1.0), ("H_m", 1.0), ("H_dot_mps", 1.0),
+    ("V_mps", 1.0), ("theta_deg", _DEG), ("psi_V_deg", _DEG),
+    ("alpha_deg", _DEG), ("beta_deg", _DEG), ("gamma_V_deg", _DEG),
+    ("pitch_deg", _DEG), ("yaw_deg", _DEG), ("roll_deg", _DEG),
+    ("omega_x_deg_s", _DEG), ("omega_y_deg_s", _DEG), ("omega_z_deg_s", _DEG),
+    ("mass_kg", 1.0), ("thrust_N", 1.0), ("throttle", 1.0), ("throttle_cmd", 1.0),
+    ("delta_e_deg", _DEG), ("delta_r_deg", _DEG), ("delta_a_deg", _DEG), ("delta_nw_deg", _DEG),
+    ("delta_e_cmd_deg", _DEG), ("delta_r_cmd_deg", _DEG), ("delta_a_cmd_deg", _DEG),
+    ("delta_nw_cmd_deg", _DEG),
+    ("P_n_N", 1.0), ("P_ml_N", 1.0), ("P_mr_N", 1.0), ("Q_friction_N", 1.0),
+    ("F_side_N", 1.0), ("V_air_mps", 1.0), ("q_bar_Pa", 1.0), ("L_N", 1.0), ("D_N", 1.0),
+    ("Z_N", 1.0), ("M_x_aero_Nm", 1.0), ("M_y_aero_Nm", 1.0), ("M_z_aero_Nm", 1.0),
+    ("k_ge_true", 1.0), ("wind_z_mps", 1.0), ("gear_down", 1.0), ("phase", 1.0),
+)
+(L_T, L_X, L_Y, L_H, L_HDOT, L_V, L_THETA, L_PSI_V, L_ALPHA, L_BETA, L_GAMMA_V,
+ L_PITCH, L_YAW, L_ROLL, L_WX, L_WY, L_WZ, L_M, L_T_N, L_THR, L_THR_CMD,
+ L_DE, L_DR, L_DA, L_DNW, L_DE_CMD, L_DR_CMD, L_DA_CMD, L_DNW_CMD,
+ L_P_N, L_P_ML, L_P_MR, L_Q_FRIC, L_F_SIDE, L_V_AIR, L_Q_BAR, L_LIFT, L_DRAG, L_SIDE,
+ L_MX, L_MY, L_MZ, L_K_GE, L_WIND_Z, L_GEAR_DOWN, L_PHASE,
+ ) = range(len(LOG_COLUMNS))
+N_L = len(LOG_COLUMNS)

@@ -1,0 +1,140 @@
+"""The multi-rate takeoff loop and its recorder: one compiled call from brake release to the end
+of the run (safe altitude, failure, time limit or a non-finite state)."""
+
+import math
+
+import numpy as np
+
+from .._jit import njit
+from .integrate import apply_event, event_values, locate_event, rk4_step
+from .layout import (
+    A_ALPHA, A_BETA, A_D, A_F_SIDE, A_GAMMA_V, A_K_GE, A_L, A_MX_AERO, A_MY_AERO, A_MZ_AERO,
+    A_P_ML, A_P_MR, A_P_N, A_PITCH, A_PSI_V, A_Q_BAR, A_Q_FRICTION, A_ROLL, A_T, A_THETA, A_V,
+    A_V_AIR, A_WIND_Z, A_YAW, A_Z, D_GEAR_DOWN, D_PHASE, L_ALPHA, L_BETA, L_DA, L_DA_CMD,
+    L_DE, L_DE_CMD, L_DNW, L_DNW_CMD, L_DR, L_DR_CMD, L_DRAG, L_F_SIDE, L_GAMMA_V, L_GEAR_DOWN,
+    L_H, L_HDOT, L_K_GE, L_LIFT, L_M, L_MX, L_MY, L_MZ, L_P_ML, L_P_MR, L_P_N, L_PHASE,
+    L_PITCH, L_PSI_V, L_Q_BAR, L_Q_FRIC, L_ROLL, L_SIDE, L_T, L_T_N, L_THETA, L_THR,
+    L_THR_CMD, L_V, L_V_AIR, L_WIND_Z, L_WX, L_WY, L_WZ, L_X, L_Y, L_YAW, N_A, N_C, N_E, N_U,
+    N_X, P_CONTROL_PERIOD, P_DT, P_T_END, S_LOG_FULL, S_NONFINITE, S_RUNNING, S_TIME_LIMIT,
+    U_DA, U_DE, U_DNW, U_DR, U_THR, X_DA, X_DE, X_DNW, X_DR, X_H, X_M, X_Q0, X_Q1, X_Q2, X_Q3,
+    X_THR, X_VY, X_WX, X_WY, X_WZ, X_X, X_Y,
+)
+from .openloop import open_loop_commands
+
+T_MIN_STEP = 1e-12  # a remainder of a step shorter than this is dropped
+
+
+@njit
+def record(log, n, t, x, u, d, aux):
+    """Write log row n (SI and radians; the shell converts units)."""
+    r = log[n]
+    r[L_T], r[L_X], r[L_Y], r[L_H], r[L_HDOT] = t, x[X_X], x[X_Y], x[X_H], x[X_VY]
+    r[L_V], r[L_THETA], r[L_PSI_V] = aux[A_V], aux[A_THETA], aux[A_PSI_V]
+    r[L_ALPHA], r[L_BETA], r[L_GAMMA_V] = aux[A_ALPHA], aux[A_BETA], aux[A_GAMMA_V]
+    r[L_PITCH], r[L_YAW], r[L_ROLL] = aux[A_PITCH], aux[A_YAW], aux[A_ROLL]
+    r[L_WX], r[L_WY], r[L_WZ] = x[X_WX], x[X_WY], x[X_WZ]
+    r[L_M], r[L_T_N], r[L_THR], r[L_THR_CMD] = x[X_M], aux[A_T], x[X_THR], u[U_THR]
+    r[L_DE], r[L_DR], r[L_DA], r[L_DNW] = x[X_DE], x[X_DR], x[X_DA], x[X_DNW]
+    r[L_DE_CMD], r[L_DR_CMD], r[L_DA_CMD], r[L_DNW_CMD] = u[U_DE], u[U_DR], u[U_DA], u[U_DNW]
+    r[L_P_N], r[L_P_ML], r[L_P_MR] = aux[A_P_N], aux[A_P_ML], aux[A_P_MR]
+    r[L_Q_FRIC], r[L_F_SIDE] = aux[A_Q_FRICTION], aux[A_F_SIDE]
+    r[L_V_AIR], r[L_Q_BAR] = aux[A_V_AIR], aux[A_Q_BAR]
+    r[L_LIFT], r[L_DRAG], r[L_SIDE] = aux[A_L], aux[A_D], aux[A_Z]
+    r[L_MX], r[L_MY], r[L_MZ] = aux[A_MX_AERO], aux[A_MY_AERO], aux[A_MZ_AERO]
+    r[L_K_GE], r[L_WIND_Z] = aux[A_K_GE], aux[A_WIND_Z]
+    r[L_GEAR_DOWN], r[L_PHASE] = d[D_GEAR_DOWN], d[D_PHASE]
+
+
+@njit
+def _finite(x):
+    for v in x:
+        if not math.isfinite(v):
+            return False
+    return True
+
+
+@njit
+def simulate(x0, d0, p, tab, log, events):
+    """Run one takeoff. Fills ``log`` (rows of layout.LOG_COLUMNS) and ``events`` (rows of
+    layout.EVENT_COLUMNS); returns (rows logged, events logged, status code)."""
+    x = x0.copy()
+    d = d0.copy()
+    u = np.zeros(N_U)
+    c = np.zeros(N_C)
+    work = np.empty((5, N_X))
+    x_new = np.empty(N_X)
+    x_try = np.empty(N_X)
+    xdot = np.empty(N_X)
+    aux = np.empty(N_A)
+    g0 = np.empty(N_E)
+    g1 = np.empty(N_E)
+    g_try = np.empty(N_E)
+    s_ev = np.empty(N_E)
+    dt = p[P_DT]
+    n_steps = int(math.floor(p[P_T_END] / dt + 0.5))
+    n_ctrl = max(1, int(math.floor(p[P_CONTROL_PERIOD] / dt + 0.5)))
+    n_log, n_ev = 0, 0
+    t = 0.0
+
+    event_values(x, u, d, p, g0, xdot, aux)
+    open_loop_commands(t, x, aux, p, tab, c, u)
+    record(log, n_log, t, x, u, d, aux)
+    n_log += 1
+    for i in range(n_steps):
+        t = i * dt
+        if i % n_ctrl == 0 and i > 0:
+            open_loop_commands(t, x, aux, p, tab, c, u)
+        h = dt
+        while True:
+            rk4_step(x, u, d, p, h, x_new, work, aux)
+            event_values(x_new, u, d, p, g1, xdot, aux)
+            s_min = 2.0
+            for j in range(N_E):
+                s_ev[j] = 2.0
+                if g0[j] >= 0.0 and g1[j] < 0.0:
+                    s_ev[j] = locate_event(j, x, u, d, p, h, g0[j], g1[j], x_try, work,
+                                           g_try, xdot, aux)
+                    s_min = min(s_min, s_ev[j])
+            if s_min > 1.0:
+                x[:] = x_new
+                g0[:] = g1
+                break
+            # advance to the earliest event and carry out every event that has fired by then
+            rk4_step(x, u, d, p, s_min * h, x_new, work, aux)
+            event_values(x_new, u, d, p, g1, xdot, aux)
+            x[:] = x_new
+            t += s_min * h
+            h -= s_min * h
+            status = S_RUNNING
+            for j in range(N_E):
+                if s_ev[j] <= 1.0 and g1[j] < 0.0:
+                    if n_ev < events.shape[0]:
+                        e = events[n_ev]
+                        e[0], e[1], e[2], e[3] = j, t, aux[A_V], x[X_X]
+                        e[4], e[5], e[6] = x[X_Y], x[X_H], aux[A_PITCH]
+                        n_ev += 1
+                    s = apply_event(j, x, d, p)
+                    if s != S_RUNNING:
+                        status = s
+            event_values(x, u, d, p, g0, xdot, aux)
+            if n_log >= log.shape[0]:
+                return n_log, n_ev, S_LOG_FULL
+            record(log, n_log, t, x, u, d, aux)
+            n_log += 1
+            if status != S_RUNNING:
+                return n_log, n_ev, status
+            if h <= T_MIN_STEP:
+                break
+        nq = 1.0 / math.sqrt(x[X_Q0] ** 2 + x[X_Q1] ** 2 + x[X_Q2] ** 2 + x[X_Q3] ** 2)
+        x[X_Q0] *= nq
+        x[X_Q1] *= nq
+        x[X_Q2] *= nq
+        x[X_Q3] *= nq
+        if not _finite(x):
+            return n_log, n_ev, S_NONFINITE
+        if n_log >= log.shape[0]:
+            return n_log, n_ev, S_LOG_FULL
+        record(log, n_log, (i + 1) * dt, x, u, d, aux)
+        n_log += 1
+    return n_log, n_ev, S_TIME_LIMIT
+

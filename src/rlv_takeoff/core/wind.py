@@ -1,0 +1,11 @@
+"""Wind in the earth frame: a crosswind along z_g (positive blowing to the right) that is on
+from brake release or switched on by the onset event (MODEL.md §2, paper V.C)."""
+
+from .._jit import njit
+from .layout import D_WIND_ON, P_CROSSWIND
+
+
+@njit
+def wind_earth(p, d):
+    """(w_x, w_y, w_z) [m/s]."""
+    return 0.0, 0.0, p[P_CROSSWIND] * d[D_WIND_ON]

@@ -1,0 +1,68 @@
+"""Takeoff metrics from a recorded run (FAR/CS-25 vocabulary where it applies)."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+SCREEN_HEIGHT_M = 10.7  # 35 ft
+FAILURES = {"tail_strike": "tail strike", "runway_excursion": "runway excursion",
+            "runway_overrun": "runway overrun",
+            "ground_contact_after_liftoff": "ground contact after lift-off",
+            "time_limit": "time limit before the safe altitude",
+            "non_finite_state": "non-finite state", "log_full": "recorder full"}
+
+
+def _first(events: list[dict[str, Any]], name: str) -> dict[str, Any] | None:
+    return next((e for e in events if e["event"] == name), None)
+
+
+def _value(e: dict[str, Any] | None, key: str) -> float | None:
+    return None if e is None else e[key]
+
+
+def takeoff_metrics(columns: tuple[str, ...], data: np.ndarray, events: list[dict[str, Any]],
+                    status: str, *, H_safe: float) -> dict[str, Any]:
+    """success, failure_reason, lift-off and rotation points, screen height, extremes."""
+    col = {n: data[:, i] for i, n in enumerate(columns)}
+    lof, rot = _first(events, "liftoff"), _first(events, "nose_wheel_liftoff")
+    safe = _first(events, "safe_altitude")
+    ground = col["phase"] > 1.5
+    tail = status == "tail_strike"
+    lifted = lof is not None
+    success = status == "safe_altitude" and lifted
+    reason = None if success else FAILURES.get(status, status)
+    if status == "safe_altitude" and not lifted:
+        reason = "reached the safe altitude without a lift-off from the runway"
+    screen = np.nonzero((col["H_m"] >= SCREEN_HEIGHT_M) & ~ground)[0]
+    i_s = int(screen[0]) if screen.size else None
+    fuel = float(col["mass_kg"][0] - col["mass_kg"][-1])
+    mains = np.minimum(col["P_ml_N"], col["P_mr_N"])[ground]
+    m: dict[str, Any] = {
+        "success": success,
+        "failure_reason": reason,
+        "status": status,
+        "lifted_off": lifted,
+        "t_liftoff_s": _value(lof, "t_s"),
+        "V_liftoff_mps": _value(lof, "V_mps"),
+        "X_liftoff_m": _value(lof, "X_m"),
+        "Y_liftoff_m": _value(lof, "Y_m"),
+        "t_rotation_s": _value(rot, "t_s"),
+        "V_rotation_mps": _value(rot, "V_mps"),
+        "X_rotation_m": _value(rot, "X_m"),
+        "t_H_safe_s": _value(safe, "t_s"),
+        "V_H_safe_mps": _value(safe, "V_mps"),
+        "X_screen_m": None if i_s is None else float(col["X_m"][i_s]),
+        "V_screen_mps": None if i_s is None else float(col["V_mps"][i_s]),
+        "max_pitch_deg": float(col["pitch_deg"].max()),
+        "max_alpha_deg": float(col["alpha_deg"].max()),
+        "tail_strike": tail,
+        "max_abs_Y_ground_m": float(np.abs(col["Y_m"][ground]).max()) if ground.any() else 0.0,
+        "min_main_leg_load_N": float(mains.min()) if mains.size else None,
+        "fuel_used_kg": fuel,
+        "t_end_s": float(col["t_s"][-1]),
+    }
+    return {k: (None if isinstance(v, float) and not math.isfinite(v) else v)
+            for k, v in m.items()}

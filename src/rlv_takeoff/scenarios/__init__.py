@@ -1,0 +1,1 @@
+"""Built-in scenarios, as TOML data files (``rlv-takeoff list`` shows them)."""
