@@ -3,9 +3,9 @@ a reusable launch vehicle (TLC guidance, MPC/IMPC attitude control)."""
 
 __version__ = "0.1.0"
 
-from .config import ConfigError, Scenario, Vehicle, load_scenario, load_vehicle  # noqa: E402
-from .results import read_timeseries, write_results  # noqa: E402
-from .simulate import Result, simulate  # noqa: E402
+from .config import ConfigError, Scenario, Vehicle, load_scenario, load_vehicle
+from .results import read_timeseries, write_results
+from .simulate import Result, simulate
 
 __all__ = ["ConfigError", "Result", "Scenario", "Vehicle", "__version__", "load_scenario",
            "load_vehicle", "read_timeseries", "simulate", "write_results"]

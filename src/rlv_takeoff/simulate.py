@@ -38,7 +38,7 @@ class Result:
 
 def run_packed(packed: Packed) -> tuple[np.ndarray, np.ndarray, int]:
     """The raw kernel call: (log rows in SI, event rows, status code)."""
-    n_steps = int(math.floor(packed.p[lay.P_T_END] / packed.p[lay.P_DT] + 0.5))
+    n_steps = int(packed.p[lay.P_T_END] / packed.p[lay.P_DT] + 0.5)
     log = np.empty((n_steps + 1 + _EXTRA_ROWS, lay.N_L))
     events = np.empty((MAX_EVENTS, lay.N_EV_COL))
     n_log, n_ev, status = _simulate_kernel(packed.x0, packed.d0, packed.p, packed.tab, log,

@@ -1,6 +1,7 @@
 """Configuration: pydantic models, TOML loading and packing into the core's arrays."""
 
-from .load import ConfigError, builtin_names, load_scenario, load_vehicle
+from .errors import ConfigError
+from .load import builtin_names, load_scenario, load_vehicle
 from .models import Scenario, Vehicle
 from .pack import Packed, pack
 

@@ -11,11 +11,9 @@ from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
+from .errors import ConfigError
 from .models import Scenario, Vehicle
-
-
-class ConfigError(ValueError):
-    """A user mistake in a vehicle or scenario file; its message is one line."""
+from .pack import initial_phase
 
 
 def _read_toml(text: str, origin: str) -> dict[str, Any]:
@@ -100,6 +98,10 @@ def load_scenario(source: str | Path) -> tuple[Scenario, Vehicle]:
     text, origin, base_dir = _scenario_source(str(source))
     scenario = _validate(Scenario, _read_toml(text, origin), origin)
     vehicle = load_vehicle(scenario.vehicle, base_dir)
+    try:
+        initial_phase(scenario, vehicle)
+    except ConfigError as exc:
+        raise ConfigError(f"{origin}: {exc}") from None
     return scenario, vehicle
 
 

@@ -188,7 +188,7 @@ class Schedule(Strict):
         if len(self.x) == 0 or len(self.x) != len(self.y):
             raise ValueError(f"x and y need the same, non-zero length (got {len(self.x)} and "
                              f"{len(self.y)})")
-        if any(b <= a for a, b in zip(self.x, self.x[1:])):
+        if any(b <= a for a, b in zip(self.x[:-1], self.x[1:], strict=True)):
             raise ValueError(f"x must increase strictly (got {list(self.x)})")
         return self
 

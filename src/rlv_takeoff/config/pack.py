@@ -10,7 +10,7 @@ import numpy as np
 
 from ..core import layout as lay
 from ..core.frames import quat_from_euler
-from .load import ConfigError
+from .errors import ConfigError
 from .models import Scenario, Vehicle
 
 RAD = math.pi / 180.0
@@ -89,25 +89,32 @@ def _tables(s: Scenario) -> tuple[np.ndarray, dict[str, float]]:
     return np.concatenate(parts), offsets
 
 
+def initial_phase(s: Scenario, v: Vehicle) -> float:
+    """The phase the run starts in; a start on the runway that the gear cannot hold (rolled,
+    climbing, rotating, pitched outside [ground attitude, tail strike)) is a ConfigError."""
+    ini, g = s.initial, v.gear
+    if not (s.forces.gear and ini.H_m == 0.0):
+        return lay.PHASE_AIRBORNE
+    pitch = g.pitch_ground_deg if ini.pitch_deg is None else ini.pitch_deg
+    if pitch < g.pitch_ground_deg - 1e-9 or pitch >= g.pitch_tail_strike_deg:
+        raise ConfigError(
+            f"initial.pitch_deg = {pitch}: on the runway (H_m = 0) the pitch must lie in "
+            f"[{g.pitch_ground_deg}, {g.pitch_tail_strike_deg}) deg")
+    for key, value in (("roll_deg", ini.roll_deg), ("theta_deg", ini.theta_deg)):
+        if value != 0.0:
+            raise ConfigError(f"initial.{key} = {value}: must be 0 on the runway (H_m = 0)")
+    if any(w != 0.0 for w in ini.omega_deg_s):
+        raise ConfigError(f"initial.omega_deg_s = {list(ini.omega_deg_s)}: must be zero on "
+                          "the runway (H_m = 0)")
+    if abs(pitch - g.pitch_ground_deg) < 1e-9:
+        return lay.PHASE_THREE_WHEEL
+    return lay.PHASE_TWO_WHEEL
+
+
 def _initial(s: Scenario, v: Vehicle) -> tuple[np.ndarray, np.ndarray]:
     ini, g = s.initial, v.gear
-    on_ground = s.forces.gear and ini.H_m == 0.0
+    phase = initial_phase(s, v)
     pitch = g.pitch_ground_deg if ini.pitch_deg is None else ini.pitch_deg
-    if on_ground:
-        if pitch < g.pitch_ground_deg - 1e-9 or pitch >= g.pitch_tail_strike_deg:
-            raise ConfigError(
-                f"initial.pitch_deg = {pitch}: on the runway (H_m = 0) the pitch must lie in "
-                f"[{g.pitch_ground_deg}, {g.pitch_tail_strike_deg}) deg")
-        for key, value in (("roll_deg", ini.roll_deg), ("theta_deg", ini.theta_deg)):
-            if value != 0.0:
-                raise ConfigError(f"initial.{key} = {value}: must be 0 on the runway (H_m = 0)")
-        if any(w != 0.0 for w in ini.omega_deg_s):
-            raise ConfigError(f"initial.omega_deg_s = {list(ini.omega_deg_s)}: must be zero on "
-                              "the runway (H_m = 0)")
-    phase = lay.PHASE_AIRBORNE
-    if on_ground:
-        phase = (lay.PHASE_THREE_WHEEL if abs(pitch - g.pitch_ground_deg) < 1e-9
-                 else lay.PHASE_TWO_WHEEL)
     x0 = np.zeros(lay.N_X)
     psi_V = (ini.yaw_deg if ini.psi_V_deg is None else ini.psi_V_deg) * RAD
     th = ini.theta_deg * RAD

@@ -16,8 +16,20 @@ import math
 
 from .._jit import njit
 from .layout import (
-    P_A_M, P_A_N, P_B_W, P_C_S, P_H_1, P_H_2, P_J_X, P_J_Y, P_MU, P_SIDE_MAX, P_V_EPS_FRIC,
-    P_V_SLIP_REF, PHASE_THREE_WHEEL, PHASE_TWO_WHEEL,
+    P_A_M,
+    P_A_N,
+    P_B_W,
+    P_C_S,
+    P_H_1,
+    P_H_2,
+    P_J_X,
+    P_J_Y,
+    P_MU,
+    P_SIDE_MAX,
+    P_V_EPS_FRIC,
+    P_V_SLIP_REF,
+    PHASE_THREE_WHEEL,
+    PHASE_TWO_WHEEL,
 )
 
 

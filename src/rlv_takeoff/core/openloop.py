@@ -6,9 +6,29 @@ import numpy as np
 
 from .._jit import njit
 from .layout import (
-    A_PITCH, A_V, C_HOLD_ENGAGED, C_HOLD_INTEGRAL, P_CONTROL_PERIOD, P_DE_MAX, P_ELEV_BY_SPEED,
-    P_ELEV_N, P_ELEV_OFF, P_HOLD_ENGAGE, P_HOLD_KD, P_HOLD_KI, P_HOLD_KP, P_HOLD_ON,
-    P_HOLD_TARGET, P_THR_N, P_THR_OFF, U_DA, U_DE, U_DNW, U_DR, U_THR, X_WZ,
+    A_PITCH,
+    A_V,
+    C_HOLD_ENGAGED,
+    C_HOLD_INTEGRAL,
+    P_CONTROL_PERIOD,
+    P_DE_MAX,
+    P_ELEV_BY_SPEED,
+    P_ELEV_N,
+    P_ELEV_OFF,
+    P_HOLD_ENGAGE,
+    P_HOLD_KD,
+    P_HOLD_KI,
+    P_HOLD_KP,
+    P_HOLD_ON,
+    P_HOLD_TARGET,
+    P_THR_N,
+    P_THR_OFF,
+    U_DA,
+    U_DE,
+    U_DNW,
+    U_DR,
+    U_THR,
+    X_WZ,
 )
 
 

@@ -1,0 +1,101 @@
+"""Landing gear: the quasi-static support forces (2)-(3), friction (4)-(6), phase constraints."""
+
+import numpy as np
+import pytest
+
+from helpers import evaluate, scenario
+from rlv_takeoff import simulate
+from rlv_takeoff.core import layout as lay
+
+REST = scenario(control={"throttle": {"x": [0.0], "y": [0.0]}})  # engine off
+
+
+def test_at_rest_on_the_gear(vehicle):
+    xdot, aux, packed = evaluate(REST)
+    p = packed.p
+    mg = vehicle.mass.m_kg * p[lay.P_G]
+    a_n, a_m = p[lay.P_A_N], p[lay.P_A_M]
+    P_n, P_ml, P_mr = aux[lay.A_P_N], aux[lay.A_P_ML], aux[lay.A_P_MR]
+    assert P_n + P_ml + P_mr == pytest.approx(mg, rel=1e-12)
+    assert P_n == pytest.approx(mg * a_m / (a_n + a_m), rel=1e-12)
+    assert P_ml == pytest.approx(P_mr, rel=1e-12)
+    assert aux[lay.A_Q_FRICTION] == 0.0 and aux[lay.A_F_SIDE] == 0.0
+    np.testing.assert_allclose(xdot, 0.0, atol=1e-12)
+
+
+def test_at_rest_stays_at_rest():
+    r = simulate(scenario(REST, run={"t_end_s": 5.0}))
+    for name in ("X_m", "Y_m", "H_m", "V_mps", "pitch_deg", "yaw_deg", "roll_deg"):
+        col = r.column(name)
+        np.testing.assert_allclose(col, col[0], atol=1e-10, err_msg=name)
+
+
+def test_three_wheel_roll_holds_the_constraints():
+    """During the ground roll under thrust: H, pitch and roll stay put; loads balance weight
+    and the vertical components of lift and thrust."""
+    r = simulate(scenario(run={"t_end_s": 20.0}))
+    ground = r.column("phase") == 3
+    assert ground.sum() > 1000
+    assert np.all(r.column("H_m")[ground] == 0.0)
+    np.testing.assert_allclose(r.column("pitch_deg")[ground], 3.0, atol=1e-10)
+    np.testing.assert_allclose(r.column("roll_deg")[ground], 0.0, atol=1e-10)
+    np.testing.assert_allclose(r.column("omega_z_deg_s")[ground], 0.0, atol=1e-12)
+    m, g = r.column("mass_kg"), 9.8
+    pitch = np.radians(3.0)
+    # on level ground alpha = pitch: lift is vertical, drag horizontal, thrust along the body
+    up = r.column("L_N") + r.column("thrust_N") * np.sin(pitch)
+    loads = r.column("P_n_N") + r.column("P_ml_N") + r.column("P_mr_N")
+    np.testing.assert_allclose((loads + up)[ground], (m * g)[ground], rtol=1e-9)
+    # friction (4): Q = mu * sum(P) once the wheels roll faster than the smoothing speed
+    rolling = ground & (r.column("V_mps") > 5.0)
+    np.testing.assert_allclose(r.column("Q_friction_N")[rolling], 0.02 * loads[rolling],
+                               rtol=1e-4)
+
+
+def test_rotation_pivots_on_the_main_gear():
+    """Two-wheel phase: no nose load, pitch free, still no height change; the roll constraint
+    shares the load equally in a symmetric run."""
+    r = simulate("open-loop-takeoff")
+    two = r.column("phase") == 2
+    assert two.sum() > 100
+    assert np.all(r.column("P_n_N")[two] == 0.0)
+    assert np.all(r.column("H_m")[two] == 0.0)
+    assert np.ptp(r.column("pitch_deg")[two]) > 5.0
+    np.testing.assert_allclose(r.column("P_ml_N")[two], r.column("P_mr_N")[two], rtol=1e-9)
+
+
+def test_phase_sequence_and_liftoff_point():
+    r = simulate("open-loop-takeoff")
+    names = [e["event"] for e in r.events]
+    assert names[:3] == ["nose_wheel_liftoff", "liftoff", "gear_retracted"]
+    assert names[-1] == "safe_altitude"
+    phase = r.column("phase")
+    assert np.all(np.diff(phase) <= 0)          # 3 -> 2 -> 1, never back
+    lof = r.events[1]
+    i = np.searchsorted(r.column("t_s"), lof["t_s"])
+    assert r.column("P_ml_N")[i - 1] + r.column("P_mr_N")[i - 1] < 2e4  # load nearly gone
+
+
+def test_events_are_located_inside_the_step():
+    """The same takeoff at two step sizes (same control period): event times agree far more
+    closely than the step, which they would not if taken at step ends."""
+    times = []
+    for dt in (0.01, 0.004):
+        sc = scenario(base=simulate("open-loop-takeoff").scenario,
+                      run={"dt_s": dt}, control={"period_s": 0.02})
+        times.append({e["event"]: e["t_s"] for e in simulate(sc).events})
+    for name in ("nose_wheel_liftoff", "liftoff", "gear_retracted", "safe_altitude"):
+        assert abs(times[0][name] - times[1][name]) < 1e-5, name
+
+
+def test_gear_drag_changes_at_retraction():
+    r = simulate("open-loop-takeoff")
+    t_up = next(e["t_s"] for e in r.events if e["event"] == "gear_retracted")
+    t = r.column("t_s")
+    i = np.searchsorted(t, t_up)
+    assert r.column("gear_down")[i - 1] == 1.0 and r.column("gear_down")[i + 1] == 0.0
+    qS = r.column("q_bar_Pa")[[i - 1, i + 1]] * 464.0
+    cd = r.column("D_N")[[i - 1, i + 1]] / qS
+    cl = r.column("L_N")[[i - 1, i + 1]] / qS
+    assert cd[0] - 0.4 * cl[0] ** 2 == pytest.approx(0.040, abs=1e-9)
+    assert cd[1] - 0.4 * cl[1] ** 2 == pytest.approx(0.030, abs=1e-9)
