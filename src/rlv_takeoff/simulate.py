@@ -1,4 +1,5 @@
-"""Running a scenario: pack the configuration, call the compiled loop, unpack the recorder."""
+"""Running a scenario: design the nominal if the loop needs one, pack the configuration, call
+the compiled loop, unpack the recorder into a ``Result``."""
 
 from __future__ import annotations
 
@@ -9,19 +10,17 @@ from typing import Any
 
 import numpy as np
 
-from .config import Packed, Scenario, Vehicle, load_scenario, load_vehicle, pack
+from .config import Scenario, Vehicle, load_scenario, load_vehicle, pack
 from .core import layout as lay
-from .core.loop import simulate as _simulate_kernel
+from .kernel import run_packed
 from .metrics import takeoff_metrics
-
-MAX_EVENTS = 64
-_EXTRA_ROWS = 4 * MAX_EVENTS  # event rows come on top of one row per step
+from .nominal import Nominal, design_nominal
 
 
 @dataclass(frozen=True)
 class Result:
     """One run: the time series (SI + degrees, columns of layout.LOG_COLUMNS), the events and
-    the takeoff metrics, with the configuration that produced them."""
+    the takeoff metrics, with the configuration (and nominal trajectory) that produced them."""
 
     scenario: Scenario
     vehicle: Vehicle
@@ -30,20 +29,11 @@ class Result:
     events: list[dict[str, Any]]
     metrics: dict[str, Any]
     status: str
+    nominal: Nominal | None
 
     def column(self, name: str) -> np.ndarray:
         """One time-series column by its output name (e.g. ``"H_m"``)."""
         return self.data[:, self.columns.index(name)]
-
-
-def run_packed(packed: Packed) -> tuple[np.ndarray, np.ndarray, int]:
-    """The raw kernel call: (log rows in SI, event rows, status code)."""
-    n_steps = int(packed.p[lay.P_T_END] / packed.p[lay.P_DT] + 0.5)
-    log = np.empty((n_steps + 1 + _EXTRA_ROWS, lay.N_L))
-    events = np.empty((MAX_EVENTS, lay.N_EV_COL))
-    n_log, n_ev, status = _simulate_kernel(packed.x0, packed.d0, packed.p, packed.tab, log,
-                                           events)
-    return log[:n_log], events[:n_ev], int(status)
 
 
 def simulate(scenario: Scenario | str | Path, vehicle: Vehicle | None = None) -> Result:
@@ -53,16 +43,15 @@ def simulate(scenario: Scenario | str | Path, vehicle: Vehicle | None = None) ->
         vehicle = vehicle or loaded
     elif vehicle is None:
         vehicle = load_vehicle(scenario.vehicle)
-    packed = pack(scenario, vehicle)
-    log, ev, status = run_packed(packed)
-    scale = np.array([s for _, s in lay.LOG_COLUMNS])
-    data = log * scale
+    nominal = design_nominal(scenario, vehicle) if scenario.control.mode == "closed-loop" else None
+    log, ev, status = run_packed(pack(scenario, vehicle, nominal=nominal))
+    data = log * np.array([s for _, s in lay.LOG_COLUMNS])
     columns = tuple(n for n, _ in lay.LOG_COLUMNS)
     events = [_event_dict(row) for row in ev]
     status_name = lay.STATUS_NAMES[status]
     metrics = takeoff_metrics(columns, data, events, status_name,
                               H_safe=scenario.run.stop_at_H_m)
-    return Result(scenario, vehicle, columns, data, events, metrics, status_name)
+    return Result(scenario, vehicle, columns, data, events, metrics, status_name, nominal)
 
 
 def _event_dict(row: np.ndarray) -> dict[str, Any]:

@@ -220,11 +220,64 @@ class PitchHold(Strict):
 
 
 class Control(Strict):
-    mode: Literal["open-loop"] = "open-loop"
+    """How the vehicle is flown: open-loop schedules, or the paper's closed loop."""
+
+    mode: Literal["open-loop", "closed-loop"] = "open-loop"
+    attitude: Literal["controlled", "ideal"] = "controlled"
+    pitch: Literal["impc", "mpc"] = "impc"
     period_s: Pos = 0.01
     throttle: ThrottleSchedule = ThrottleSchedule()
     elevator: ElevatorSchedule = ElevatorSchedule()
     pitch_hold: PitchHold = PitchHold()
+
+
+class NominalDesign(Strict):
+    """The nominal trajectory (MODEL.md §6): roll at the ground attitude, rotate at V_R, climb
+    at a constant pitch; designed with the controllers' model."""
+
+    V_R_mps: Pos | None = None       # default: nose-lift authority speed times V_R_margin
+    V_R_margin: Annotated[float, Field(ge=1.0, le=3.0)] = 1.6
+    rotation_rate_deg_s: Annotated[float, Field(gt=0.0, le=10.0)] = 3.0
+    pitch_climb_deg: Annotated[float, Field(gt=0.0, le=30.0)] = 13.0
+    throttle: Annotated[float, Field(gt=0.0, le=1.0)] = 0.7
+
+
+class ChannelSpec(Strict):
+    """Desired second-order response of one TLC channel, (19)-(20): the rise time scheduled on
+    the speed, and the overshoot, which fix omega_n and zeta."""
+
+    V_mps: tuple[NonNeg, ...]
+    rise_time_s: tuple[Pos, ...]
+    overshoot_pct: Annotated[float, Field(gt=0.0, lt=100.0)] = 0.15
+
+    @model_validator(mode="after")
+    def _same_length(self) -> ChannelSpec:
+        if len(self.V_mps) == 0 or len(self.V_mps) != len(self.rise_time_s):
+            raise ValueError("V_mps and rise_time_s need the same, non-zero length")
+        if any(b <= a for a, b in zip(self.V_mps[:-1], self.V_mps[1:], strict=True)):
+            raise ValueError(f"V_mps must increase strictly (got {list(self.V_mps)})")
+        return self
+
+
+class Guidance(Strict):
+    """TLC longitudinal guidance (9)-(23)."""
+
+    period_s: Pos = 0.1
+    speed: ChannelSpec = ChannelSpec(V_mps=(0.0, 120.0), rise_time_s=(20.6, 12.3))
+    height: ChannelSpec = ChannelSpec(V_mps=(80.0, 160.0), rise_time_s=(20.6, 12.3))
+    reanchor_at_liftoff: bool = False
+    throttle_limits: tuple[Unit, Unit] = (0.0, 1.0)
+    alpha_limits_deg: tuple[Angle90, Angle90] = (-5.0, 15.0)
+
+
+class MPC(Strict):
+    """Longitudinal MPC (25)-(29) and the IMPC estimator (30)-(31)."""
+
+    horizon_steps: Annotated[int, Field(ge=1, le=1000)] = 100
+    Q: Pos = 100.0
+    K_F_tau_s: Pos = 0.2
+    K_F_limits: tuple[Pos, Pos] = (0.5, 2.0)
+    K_F_min_delta_e_deg: NonNeg = 0.5
 
 
 class Run(Strict):
@@ -255,12 +308,17 @@ class Scenario(Strict):
     runway: Runway = Runway()
     environment: Environment = Environment()
     control: Control = Control()
+    nominal: NominalDesign = NominalDesign()
+    guidance: Guidance = Guidance()
+    mpc: MPC = MPC()
     run: Run = Run()
 
     @model_validator(mode="after")
-    def _control_period(self) -> Scenario:
-        ratio = self.control.period_s / self.run.dt_s
-        if ratio < 1.0 - 1e-9 or abs(ratio - round(ratio)) > 1e-6:
-            raise ValueError(f"control.period_s = {self.control.period_s} must be a whole "
-                             f"multiple of run.dt_s = {self.run.dt_s}")
+    def _periods(self) -> Scenario:
+        for name, fine, coarse in (("control.period_s", self.run.dt_s, self.control.period_s),
+                                   ("guidance.period_s", self.control.period_s,
+                                    self.guidance.period_s)):
+            ratio = coarse / fine
+            if ratio < 1.0 - 1e-9 or abs(ratio - round(ratio)) > 1e-6:
+                raise ValueError(f"{name} = {coarse} must be a whole multiple of {fine}")
         return self

@@ -5,15 +5,21 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..core import layout as lay
 from ..core.frames import quat_from_euler
+from ..design import mpc_first_row, second_order
 from .errors import ConfigError
 from .models import Scenario, Vehicle
 
+if TYPE_CHECKING:
+    from ..nominal import Nominal
+
 RAD = math.pi / 180.0
+MODES = {"open-loop": lay.MODE_OPEN_LOOP, "closed-loop": lay.MODE_CLOSED_LOOP}
 
 
 @dataclass(frozen=True)
@@ -26,7 +32,8 @@ class Packed:
     d0: np.ndarray
 
 
-def _params(s: Scenario, v: Vehicle, tables: dict[str, float]) -> np.ndarray:
+def _params(s: Scenario, v: Vehicle, tables: dict[str, float], mode: float,
+            nominal: Nominal | None, V_R: float) -> np.ndarray:
     J = s.mass.J_kgm2 or v.mass.J_kgm2
     a, g, act = v.aero, v.gear, v.actuators
     hold = s.control.pitch_hold
@@ -64,6 +71,23 @@ def _params(s: Scenario, v: Vehicle, tables: dict[str, float]) -> np.ndarray:
         "hold_on": float(hold.enabled), "hold_target": hold.target_deg * RAD,
         "hold_engage": hold.engage_deg * RAD, "hold_kp": hold.kp,
         "hold_ki": hold.ki, "hold_kd": hold.kd,  # gains are deg/deg: the same in radians
+        "mode": mode, "ideal_attitude": float(s.control.attitude == "ideal"),
+        "pitch_ctrl": lay.PITCH_IMPC if s.control.pitch == "impc" else lay.PITCH_MPC,
+        "nom_dt": nominal.dt if nominal else s.control.period_s,
+        "nom_t_liftoff": nominal.t_liftoff if nominal else 0.0,
+        "nom_t_rotation": nominal.t_rotation if nominal else 0.0,
+        "V_R": V_R, "pitch_climb": s.nominal.pitch_climb_deg * RAD,
+        "rotation_rate": s.nominal.rotation_rate_deg_s * RAD, "nom_throttle": s.nominal.throttle,
+        "guid_period": s.guidance.period_s,
+        "zeta_V": second_order(1.0, s.guidance.speed.overshoot_pct)[1],
+        "zeta_H": second_order(1.0, s.guidance.height.overshoot_pct)[1],
+        "reanchor": float(s.guidance.reanchor_at_liftoff),
+        "thr_min": s.guidance.throttle_limits[0], "thr_max": s.guidance.throttle_limits[1],
+        "alpha_min": s.guidance.alpha_limits_deg[0] * RAD,
+        "alpha_max": s.guidance.alpha_limits_deg[1] * RAD,
+        "mpc_n": float(s.mpc.horizon_steps), "kf_tau": s.mpc.K_F_tau_s,
+        "kf_min": s.mpc.K_F_limits[0], "kf_max": s.mpc.K_F_limits[1],
+        "kf_u_min": s.mpc.K_F_min_delta_e_deg * RAD,
     }
     for prefix, name in (("de", "elevator"), ("dr", "rudder"), ("da", "aileron"),
                          ("dnw", "nose_wheel")):
@@ -78,14 +102,33 @@ def _params(s: Scenario, v: Vehicle, tables: dict[str, float]) -> np.ndarray:
     return np.array([float(values[n]) for n in lay.PARAM_NAMES])
 
 
-def _tables(s: Scenario) -> tuple[np.ndarray, dict[str, float]]:
-    parts, offsets, n = [], {}, 0
-    thr, elev = s.control.throttle, s.control.elevator
-    for key, xs, ys in (("thr", thr.x, thr.y),
-                        ("elev", elev.x, tuple(y * RAD for y in elev.y))):
-        offsets[f"{key}_off"], offsets[f"{key}_n"] = float(n), float(len(xs))
-        parts += [np.asarray(xs, float), np.asarray(ys, float)]
-        n += 2 * len(xs)
+def _tables(s: Scenario, nominal: Nominal | None) -> tuple[np.ndarray, dict[str, float]]:
+    """One flat table array: the schedules (breakpoints, then values), the MPC first row and
+    the nominal columns; the parameters hold their offsets and lengths."""
+    parts: list[np.ndarray] = []
+    offsets: dict[str, float] = {}
+    n = 0
+
+    def put(key: str, block: np.ndarray, count: int) -> None:
+        nonlocal n
+        offsets[f"{key}_off"] = float(n)
+        if count >= 0:
+            offsets[f"{key}_n"] = float(count)
+        parts.append(np.asarray(block, float).ravel())
+        n += parts[-1].size
+
+    thr, elev, sp, ht = s.control.throttle, s.control.elevator, s.guidance.speed, s.guidance.height
+    put("thr", np.concatenate([thr.x, thr.y]), len(thr.x))
+    put("elev", np.concatenate([elev.x, np.radians(elev.y)]), len(elev.x))
+    for key, ch in (("wnV", sp), ("wnH", ht)):
+        wn = [second_order(tr, ch.overshoot_pct)[0] for tr in ch.rise_time_s]
+        put(key, np.concatenate([ch.V_mps, wn]), len(ch.V_mps))
+    g = mpc_first_row(s.mpc.horizon_steps, s.control.period_s, s.mpc.Q)
+    put("mpc_row", g, -1)
+    offsets["mpc_sum_g"] = float(g.sum())
+    offsets["mpc_sum_gk"] = float(g @ np.arange(1, g.size + 1))
+    table = nominal.table if nominal is not None else np.zeros((lay.N_NOM, 2))
+    put("nom", table, table.shape[1])
     return np.concatenate(parts), offsets
 
 
@@ -127,7 +170,10 @@ def _initial(s: Scenario, v: Vehicle) -> tuple[np.ndarray, np.ndarray]:
     x0[lay.X_WX:lay.X_WZ + 1] = np.asarray(ini.omega_deg_s) * RAD
     x0[lay.X_M] = s.mass.m_kg or v.mass.m_kg
     thr, elev = s.control.throttle, s.control.elevator
-    x0[lay.X_THR] = ini.throttle if ini.throttle is not None else thr.y[0]
+    if ini.throttle is not None:
+        x0[lay.X_THR] = ini.throttle
+    else:
+        x0[lay.X_THR] = thr.y[0] if s.control.mode == "open-loop" else s.nominal.throttle
     e0 = np.interp(ini.V_mps if elev.by == "V_mps" else 0.0, elev.x, elev.y)
     lim = v.actuators.elevator.max_deg
     x0[lay.X_DE] = min(lim, max(-lim, e0)) * RAD
@@ -138,9 +184,14 @@ def _initial(s: Scenario, v: Vehicle) -> tuple[np.ndarray, np.ndarray]:
     return x0, d0
 
 
-def pack(scenario: Scenario, vehicle: Vehicle) -> Packed:
-    """The arrays of one run of ``scenario`` with ``vehicle``."""
-    tab, offsets = _tables(scenario)
-    p = _params(scenario, vehicle, offsets)
+def pack(scenario: Scenario, vehicle: Vehicle, nominal: Nominal | None = None, *,
+         mode: float | None = None, V_R: float = 0.0) -> Packed:
+    """The arrays of one run of ``scenario`` with ``vehicle``. The closed loop needs its
+    ``nominal``; ``mode`` = MODE_NOMINAL flies the nominal program itself, rotating at V_R."""
+    mode = MODES[scenario.control.mode] if mode is None else mode
+    if mode == lay.MODE_CLOSED_LOOP and nominal is None:
+        raise ValueError("the closed loop needs a nominal trajectory (nominal.design_nominal)")
+    tab, offsets = _tables(scenario, nominal)
+    p = _params(scenario, vehicle, offsets, mode, nominal, V_R)
     x0, d0 = _initial(scenario, vehicle)
     return Packed(p=p, tab=tab, x0=x0, d0=d0)

@@ -21,3 +21,12 @@ def isa(h):
         T = _T11
         p = _P11 * math.exp(-G_ISA * (h - H_TROPOPAUSE_M) / (R_AIR * _T11))
     return p / (R_AIR * T), math.sqrt(GAMMA_AIR * R_AIR * T)
+
+
+@njit
+def isa_density_gradient(h):
+    """d(rho)/dh [kg/m^4] at altitude h (analytic, for the guidance Jacobians)."""
+    rho, _ = isa(h)
+    if h < H_TROPOPAUSE_M:
+        return -rho * (_EXP - 1.0) * LAPSE_K_M / (T0_K - LAPSE_K_M * h)
+    return -rho * G_ISA / (R_AIR * _T11)

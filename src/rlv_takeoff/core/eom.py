@@ -7,6 +7,11 @@ translational and rotational dynamics -> quaternion kinematics -> mass flow -> a
 The translational dynamics are Newton's law for the earth-frame ground velocity; rotational
 ones are (1)'s Euler equations with diagonal inertia. Aerodynamic angles and dynamic pressure
 use the air-relative velocity, kinematics the ground velocity.
+
+In the ideal-attitude mode (guidance-only runs, the paper's Fig. 9-10 and 13) the attitude is
+not integrated: the body sits at alpha_cmd, beta_cmd to the air velocity with gamma_V = 0
+(airborne), or wings level at max(ground attitude, alpha_cmd) on the runway, and the rotational
+states are frozen.
 """
 
 import math
@@ -18,6 +23,8 @@ from .atmosphere import isa
 from .frames import (
     aero_angles,
     dcm_bg,
+    dcm_flying,
+    dcm_from_euler,
     euler_from_dcm,
     path_angles,
     quat_rate,
@@ -45,9 +52,11 @@ from .layout import (
     A_PSI_V,
     A_Q_BAR,
     A_Q_FRICTION,
+    A_RHO,
     A_ROLL,
     A_T,
     A_THETA,
+    A_THETA_DOT,
     A_V,
     A_V_AIR,
     A_WIND_Z,
@@ -68,16 +77,20 @@ from .layout import (
     P_DR_RATE,
     P_DR_TAU,
     P_G,
+    P_IDEAL,
     P_J_X,
     P_J_Y,
     P_J_Z,
     P_ON_AERO,
     P_ON_GRAVITY,
+    P_PITCH_GROUND,
     P_RWY_ELEV,
     P_THR_RATE,
     P_THR_TAU,
     PHASE_AIRBORNE,
     PHASE_THREE_WHEEL,
+    U_ALPHA_CMD,
+    U_BETA_CMD,
     U_DA,
     U_DE,
     U_DNW,
@@ -108,19 +121,39 @@ from .wind import wind_earth
 
 
 @njit
+def ideal_attitude(x, u, d, p, ax, ay, az):
+    """C_bg of the ideal-attitude mode for the air-relative velocity (ax, ay, az)."""
+    Vh = math.sqrt(ax * ax + az * az)
+    if d[D_PHASE] == PHASE_AIRBORNE and Vh > 0.0:
+        return dcm_flying(u[U_ALPHA_CMD], u[U_BETA_CMD], math.atan2(ay, Vh), math.atan2(-az, ax))
+    if Vh > 0.0:
+        psi = math.atan2(-az, ax) + u[U_BETA_CMD]
+    else:
+        psi, _, _ = euler_from_dcm(dcm_bg(x[X_Q0], x[X_Q1], x[X_Q2], x[X_Q3]))
+    pitch = p[P_PITCH_GROUND]
+    if d[D_PHASE] != PHASE_THREE_WHEEL:
+        pitch = max(pitch, u[U_ALPHA_CMD])
+    return dcm_from_euler(psi, pitch, 0.0)
+
+
+@njit
 def derivatives(x, u, d, p, xdot, aux):
     """Fill ``xdot`` = dx/dt and ``aux`` (air data, forces, support loads) at state ``x``,
     commands ``u`` and discrete state ``d`` (phase, gear, wind)."""
     phase = d[D_PHASE]
-    C = dcm_bg(x[X_Q0], x[X_Q1], x[X_Q2], x[X_Q3])
-    psi, pitch, roll = euler_from_dcm(C)
+    ideal = p[P_IDEAL] > 0.5
     vx, vy, vz = x[X_VX], x[X_VY], x[X_VZ]
+    gx, gy, gz = wind_earth(p, d)
+    if ideal:
+        C = ideal_attitude(x, u, d, p, vx - gx, vy - gy, vz - gz)
+    else:
+        C = dcm_bg(x[X_Q0], x[X_Q1], x[X_Q2], x[X_Q3])
+    psi, pitch, roll = euler_from_dcm(C)
     wx, wy, wz = x[X_WX], x[X_WY], x[X_WZ]
     m, H = x[X_M], x[X_H]
     Jx, Jy, Jz = p[P_J_X], p[P_J_Y], p[P_J_Z]
 
     # air data: air-relative velocity in body axes
-    gx, gy, gz = wind_earth(p, d)
     V_a, alpha, beta = aero_angles(*to_body(C, vx - gx, vy - gy, vz - gz))
     if V_a <= 0.0:  # no airflow: report the angles of the body against the ground heading
         _, alpha, beta = aero_angles(*to_body(C, math.cos(psi), 0.0, -math.sin(psi)))
@@ -163,6 +196,9 @@ def derivatives(x, u, d, p, xdot, aux):
             xdot[X_WZ] = 0.0
     (xdot[X_Q0], xdot[X_Q1], xdot[X_Q2], xdot[X_Q3]) = quat_rate(
         x[X_Q0], x[X_Q1], x[X_Q2], x[X_Q3], wx, wy, wz)
+    if ideal:  # attitude and elevator are set by the commands, not integrated
+        xdot[X_WX], xdot[X_WY], xdot[X_WZ] = 0.0, 0.0, 0.0
+        xdot[X_Q0], xdot[X_Q1], xdot[X_Q2], xdot[X_Q3] = 0.0, 0.0, 0.0, 0.0
     xdot[X_M] = mdot
     xdot[X_DE] = actuator_rate(x[X_DE], u[U_DE], -p[P_DE_MAX], p[P_DE_MAX], p[P_DE_RATE],
                                p[P_DE_TAU])
@@ -173,6 +209,8 @@ def derivatives(x, u, d, p, xdot, aux):
     xdot[X_DNW] = actuator_rate(x[X_DNW], u[U_DNW], -p[P_DNW_MAX], p[P_DNW_MAX],
                                 p[P_DNW_RATE], p[P_DNW_TAU])
     xdot[X_THR] = actuator_rate(x[X_THR], u[U_THR], 0.0, 1.0, p[P_THR_RATE], p[P_THR_TAU])
+    if ideal:
+        xdot[X_DE] = 0.0
 
     V, theta, psi_V = path_angles(vx, vy, vz, psi)
     aux[A_V], aux[A_THETA], aux[A_PSI_V] = V, theta, psi_V
@@ -185,3 +223,8 @@ def derivatives(x, u, d, p, xdot, aux):
     aux[A_Q_FRICTION], aux[A_F_SIDE] = -F_long, F_side
     aux[A_K_GE], aux[A_WIND_Z] = k_ge, gz
     aux[A_MX_AERO], aux[A_MY_AERO], aux[A_MZ_AERO] = Mx, My, Mz
+    aux[A_RHO] = rho
+    aux[A_THETA_DOT] = 0.0
+    if V > 0.0 and abs(theta) < 0.5 * math.pi:
+        Vdot = (vx * xdot[X_VX] + vy * xdot[X_VY] + vz * xdot[X_VZ]) / V
+        aux[A_THETA_DOT] = (xdot[X_VY] * V - vy * Vdot) / (V * V * math.cos(theta))

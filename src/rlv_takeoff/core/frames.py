@@ -112,3 +112,31 @@ def velocity_bank(C, alpha, beta, theta, psi_V):
     cos_g = -st * cp * yx + ct * yy + st * sp * yz
     sin_g = sp * yx + cp * yz
     return math.atan2(sin_g, cos_g)
+
+
+@njit
+def dcm_from_euler(psi, pitch, roll):
+    """C_bg = R_x(roll) R_z(pitch) R_y(psi)."""
+    q = quat_from_euler(psi, pitch, roll)
+    return dcm_bg(q[0], q[1], q[2], q[3])
+
+
+@njit
+def dcm_flying(alpha, beta, theta_a, psi_Va):
+    """C_bg of a body at (alpha, beta) to an air velocity of direction (theta_a, psi_Va) with
+    gamma_V = 0: C_bg = C_ba(alpha, beta) C_ag, the columns of C_ba being x_a, y_a, z_a."""
+    xa, ya, za = wind_axes(alpha, beta)
+    # C_ag = R_z(theta_a) R_y(psi_Va): rows are x_a, y_a, z_a of the wind frame in earth axes
+    ct, st, cp, sp = math.cos(theta_a), math.sin(theta_a), math.cos(psi_Va), math.sin(psi_Va)
+    r0 = (ct * cp, st, -ct * sp)
+    r1 = (-st * cp, ct, st * sp)
+    r2 = (sp, 0.0, cp)
+    return (xa[0] * r0[0] + ya[0] * r1[0] + za[0] * r2[0],
+            xa[0] * r0[1] + ya[0] * r1[1] + za[0] * r2[1],
+            xa[0] * r0[2] + ya[0] * r1[2] + za[0] * r2[2],
+            xa[1] * r0[0] + ya[1] * r1[0] + za[1] * r2[0],
+            xa[1] * r0[1] + ya[1] * r1[1] + za[1] * r2[1],
+            xa[1] * r0[2] + ya[1] * r1[2] + za[1] * r2[2],
+            xa[2] * r0[0] + ya[2] * r1[0] + za[2] * r2[0],
+            xa[2] * r0[1] + ya[2] * r1[1] + za[2] * r2[1],
+            xa[2] * r0[2] + ya[2] * r1[2] + za[2] * r2[2])

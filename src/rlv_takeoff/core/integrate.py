@@ -37,6 +37,7 @@ from .layout import (
     P_H_RECONTACT_TOL,
     P_H_RETRACT,
     P_H_STOP,
+    P_IDEAL,
     P_ON_GEAR,
     P_PITCH_GROUND,
     P_PITCH_TAIL,
@@ -89,7 +90,7 @@ def event_values(x, u, d, p, g, xdot, aux):
         g[j] = math.inf
     phase = d[D_PHASE]
     H = x[X_H]
-    if phase == PHASE_THREE_WHEEL:
+    if phase == PHASE_THREE_WHEEL and p[P_IDEAL] < 0.5:  # ideal: the command lifts the nose
         g[E_NOSE_LIFT] = aux[A_P_N]
     elif phase == PHASE_TWO_WHEEL:
         g[E_LIFTOFF] = aux[A_P_ML] + aux[A_P_MR]

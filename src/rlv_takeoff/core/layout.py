@@ -23,8 +23,10 @@ STATE_NAMES = (
 N_X = len(STATE_NAMES)
 
 # --- commands u (held over a control period) ----------------------------------------------
-COMMAND_NAMES = ("delta_e_cmd", "delta_r_cmd", "delta_a_cmd", "delta_nw_cmd", "throttle_cmd")
-(U_DE, U_DR, U_DA, U_DNW, U_THR) = range(len(COMMAND_NAMES))
+# alpha_cmd and beta_cmd are the guidance commands; the ideal-attitude mode flies them exactly.
+COMMAND_NAMES = ("delta_e_cmd", "delta_r_cmd", "delta_a_cmd", "delta_nw_cmd", "throttle_cmd",
+                 "alpha_cmd", "beta_cmd")
+(U_DE, U_DR, U_DA, U_DNW, U_THR, U_ALPHA_CMD, U_BETA_CMD) = range(len(COMMAND_NAMES))
 N_U = len(COMMAND_NAMES)
 
 # --- discrete state d ----------------------------------------------------------------------
@@ -63,6 +65,17 @@ PARAM_NAMES = (
     # open-loop control law (core/openloop.py); schedules live in the table array
     "thr_off", "thr_n", "elev_off", "elev_n", "elev_by_speed",
     "hold_on", "hold_target", "hold_engage", "hold_kp", "hold_ki", "hold_kd",
+    # control mode (MODE_*), ideal attitude, pitch controller (PITCH_*)
+    "mode", "ideal_attitude", "pitch_ctrl",
+    # nominal trajectory: uniform table (NOM_* columns) and its program
+    "nom_off", "nom_n", "nom_dt", "nom_t_liftoff", "nom_t_rotation", "V_R", "pitch_climb",
+    "rotation_rate", "nom_throttle",
+    # TLC guidance (9)-(23): period, damping, natural-frequency schedules (V -> omega_n)
+    "guid_period", "zeta_V", "zeta_H", "wnV_off", "wnV_n", "wnH_off", "wnH_n", "reanchor",
+    "thr_min", "thr_max", "alpha_min", "alpha_max",
+    # MPC (25)-(29): horizon, first-row gains; IMPC (30)-(31) estimator
+    "mpc_n", "mpc_row_off", "mpc_sum_g", "mpc_sum_gk", "kf_tau", "kf_min", "kf_max",
+    "kf_u_min",
 )
 (P_J_X, P_J_Y, P_J_Z, P_S, P_B, P_C_A,
  P_CL_0, P_CL_ALPHA, P_CL_DE, P_CD_0_DOWN, P_CD_0_UP, P_CD_K,
@@ -82,24 +95,52 @@ PARAM_NAMES = (
  P_DT, P_T_END, P_H_STOP, P_CONTROL_PERIOD,
  P_THR_OFF, P_THR_N, P_ELEV_OFF, P_ELEV_N, P_ELEV_BY_SPEED,
  P_HOLD_ON, P_HOLD_TARGET, P_HOLD_ENGAGE, P_HOLD_KP, P_HOLD_KI, P_HOLD_KD,
+ P_MODE, P_IDEAL, P_PITCH_CTRL,
+ P_NOM_OFF, P_NOM_N, P_NOM_DT, P_NOM_T_LOF, P_NOM_T_ROT, P_V_R, P_PITCH_CLIMB,
+ P_ROT_RATE, P_NOM_THR,
+ P_GUID_PERIOD, P_ZETA_V, P_ZETA_H, P_WNV_OFF, P_WNV_N, P_WNH_OFF, P_WNH_N, P_REANCHOR,
+ P_THR_MIN, P_THR_MAX, P_ALPHA_MIN, P_ALPHA_MAX,
+ P_MPC_N, P_MPC_ROW_OFF, P_MPC_SUM_G, P_MPC_SUM_GK, P_KF_TAU, P_KF_MIN, P_KF_MAX,
+ P_KF_U_MIN,
  ) = range(len(PARAM_NAMES))
 N_P = len(PARAM_NAMES)
+MODE_OPEN_LOOP, MODE_CLOSED_LOOP, MODE_NOMINAL = 0.0, 1.0, 2.0
+PITCH_MPC, PITCH_IMPC = 0.0, 1.0
+
+# columns of the nominal table, each nom_n long, sampled every nom_dt from t = 0
+NOMINAL_NAMES = ("V", "theta", "H", "H_dot", "alpha", "pitch", "delta_e", "throttle", "m")
+(NOM_V, NOM_THETA, NOM_H, NOM_HDOT, NOM_ALPHA, NOM_PITCH, NOM_DE, NOM_THR,
+ NOM_M) = range(len(NOMINAL_NAMES))
+N_NOM = len(NOMINAL_NAMES)
 
 # --- auxiliary outputs of the derivative function ------------------------------------------
 AUX_NAMES = (
     "V", "theta", "psi_V", "alpha", "beta", "gamma_V", "V_air", "q_bar",
     "pitch", "yaw", "roll", "L", "D", "Z", "T", "P_n", "P_ml", "P_mr",
     "Q_friction", "F_side", "k_ge", "wind_z", "M_x_aero", "M_y_aero", "M_z_aero",
+    "theta_dot", "rho",
 )
 (A_V, A_THETA, A_PSI_V, A_ALPHA, A_BETA, A_GAMMA_V, A_V_AIR, A_Q_BAR,
  A_PITCH, A_YAW, A_ROLL, A_L, A_D, A_Z, A_T, A_P_N, A_P_ML, A_P_MR,
  A_Q_FRICTION, A_F_SIDE, A_K_GE, A_WIND_Z, A_MX_AERO, A_MY_AERO, A_MZ_AERO,
+ A_THETA_DOT, A_RHO,
  ) = range(len(AUX_NAMES))
 N_A = len(AUX_NAMES)
 
 # --- open-loop controller memory ------------------------------------------------------------
-CTRL_NAMES = ("hold_engaged", "hold_integral")
-(C_HOLD_ENGAGED, C_HOLD_INTEGRAL) = range(len(CTRL_NAMES))
+CTRL_NAMES = (
+    "hold_engaged", "hold_integral",
+    # guidance: integral of the speed error, nominal time shift, references, TLC design values
+    "int_dV", "tau_shift", "anchored", "t_guid", "V_ref", "H_ref", "H_dot_ref", "alpha_ref",
+    "alpha_cmd", "thr_cmd", "omega_n_V", "omega_n_H", "cond_B", "tlc_violation",
+    # pitch control: IMPC estimate and the previous step's modelled moments
+    "K_F", "prev_ok", "prev_omega_z", "prev_MF", "prev_uT", "prev_phase", "t_rotation",
+)
+(C_HOLD_ENGAGED, C_HOLD_INTEGRAL,
+ C_INT_DV, C_TAU_SHIFT, C_ANCHORED, C_T_GUID, C_V_REF, C_H_REF, C_HDOT_REF, C_ALPHA_REF,
+ C_ALPHA_CMD, C_THR_CMD, C_WN_V, C_WN_H, C_COND_B, C_TLC_VIOLATION,
+ C_K_F, C_PREV_OK, C_PREV_WZ, C_PREV_MF, C_PREV_UT, C_PREV_PHASE, C_T_ROT,
+ ) = range(len(CTRL_NAMES))
 N_C = len(CTRL_NAMES)
 
 # --- events ----------------------------------------------------------------------------------
@@ -137,11 +178,16 @@ LOG_COLUMNS = (
     ("F_side_N", 1.0), ("V_air_mps", 1.0), ("q_bar_Pa", 1.0), ("L_N", 1.0), ("D_N", 1.0),
     ("Z_N", 1.0), ("M_x_aero_Nm", 1.0), ("M_y_aero_Nm", 1.0), ("M_z_aero_Nm", 1.0),
     ("k_ge_true", 1.0), ("wind_z_mps", 1.0), ("gear_down", 1.0), ("phase", 1.0),
+    ("H_ref_m", 1.0), ("V_ref_mps", 1.0), ("H_dot_ref_mps", 1.0), ("alpha_ref_deg", _DEG),
+    ("alpha_cmd_deg", _DEG), ("thrust_cmd_N", 1.0), ("K_F_hat", 1.0),
+    ("omega_n_V_rad_s", 1.0), ("omega_n_H_rad_s", 1.0), ("cond_B_a", 1.0),
 )
 (L_T, L_X, L_Y, L_H, L_HDOT, L_V, L_THETA, L_PSI_V, L_ALPHA, L_BETA, L_GAMMA_V,
  L_PITCH, L_YAW, L_ROLL, L_WX, L_WY, L_WZ, L_M, L_T_N, L_THR, L_THR_CMD,
  L_DE, L_DR, L_DA, L_DNW, L_DE_CMD, L_DR_CMD, L_DA_CMD, L_DNW_CMD,
  L_P_N, L_P_ML, L_P_MR, L_Q_FRIC, L_F_SIDE, L_V_AIR, L_Q_BAR, L_LIFT, L_DRAG, L_SIDE,
  L_MX, L_MY, L_MZ, L_K_GE, L_WIND_Z, L_GEAR_DOWN, L_PHASE,
+ L_H_REF, L_V_REF, L_HDOT_REF, L_ALPHA_REF, L_ALPHA_CMD, L_THRUST_CMD, L_K_F,
+ L_WN_V, L_WN_H, L_COND_B,
  ) = range(len(LOG_COLUMNS))
 N_L = len(LOG_COLUMNS)

@@ -6,6 +6,7 @@ import math
 import numpy as np
 
 from .._jit import njit
+from .control import ROTATION_TOL, controller
 from .integrate import apply_event, event_values, locate_event, rk4_step
 from .layout import (
     A_ALPHA,
@@ -33,10 +34,24 @@ from .layout import (
     A_WIND_Z,
     A_YAW,
     A_Z,
+    C_ALPHA_REF,
+    C_COND_B,
+    C_H_REF,
+    C_HDOT_REF,
+    C_K_F,
+    C_T_ROT,
+    C_V_REF,
+    C_WN_H,
+    C_WN_V,
     D_GEAR_DOWN,
     D_PHASE,
+    E_LIFTOFF,
+    E_NOSE_LIFT,
     L_ALPHA,
+    L_ALPHA_CMD,
+    L_ALPHA_REF,
     L_BETA,
+    L_COND_B,
     L_DA,
     L_DA_CMD,
     L_DE,
@@ -50,7 +65,10 @@ from .layout import (
     L_GAMMA_V,
     L_GEAR_DOWN,
     L_H,
+    L_H_REF,
     L_HDOT,
+    L_HDOT_REF,
+    L_K_F,
     L_K_GE,
     L_LIFT,
     L_M,
@@ -72,9 +90,13 @@ from .layout import (
     L_THETA,
     L_THR,
     L_THR_CMD,
+    L_THRUST_CMD,
     L_V,
     L_V_AIR,
+    L_V_REF,
     L_WIND_Z,
+    L_WN_H,
+    L_WN_V,
     L_WX,
     L_WY,
     L_WZ,
@@ -88,11 +110,18 @@ from .layout import (
     N_X,
     P_CONTROL_PERIOD,
     P_DT,
+    P_IDEAL,
+    P_PITCH_GROUND,
     P_T_END,
+    P_T_MAX,
+    PHASE_AIRBORNE,
+    PHASE_THREE_WHEEL,
+    PHASE_TWO_WHEEL,
     S_LOG_FULL,
     S_NONFINITE,
     S_RUNNING,
     S_TIME_LIMIT,
+    U_ALPHA_CMD,
     U_DA,
     U_DE,
     U_DNW,
@@ -116,13 +145,12 @@ from .layout import (
     X_X,
     X_Y,
 )
-from .openloop import open_loop_commands
 
 T_MIN_STEP = 1e-12  # a remainder of a step shorter than this is dropped
 
 
 @njit
-def record(log, n, t, x, u, d, aux):
+def record(log, n, t, x, u, d, aux, c, p):
     """Write log row n (SI and radians; the shell converts units)."""
     r = log[n]
     r[L_T], r[L_X], r[L_Y], r[L_H], r[L_HDOT] = t, x[X_X], x[X_Y], x[X_H], x[X_VY]
@@ -140,6 +168,31 @@ def record(log, n, t, x, u, d, aux):
     r[L_MX], r[L_MY], r[L_MZ] = aux[A_MX_AERO], aux[A_MY_AERO], aux[A_MZ_AERO]
     r[L_K_GE], r[L_WIND_Z] = aux[A_K_GE], aux[A_WIND_Z]
     r[L_GEAR_DOWN], r[L_PHASE] = d[D_GEAR_DOWN], d[D_PHASE]
+    r[L_H_REF], r[L_V_REF], r[L_HDOT_REF] = c[C_H_REF], c[C_V_REF], c[C_HDOT_REF]
+    r[L_ALPHA_REF], r[L_ALPHA_CMD] = c[C_ALPHA_REF], u[U_ALPHA_CMD]
+    r[L_THRUST_CMD], r[L_K_F] = u[U_THR] * p[P_T_MAX], c[C_K_F]
+    r[L_WN_V], r[L_WN_H], r[L_COND_B] = c[C_WN_V], c[C_WN_H], c[C_COND_B]
+
+
+@njit
+def _log_event(events, n_ev, j, t, x, aux):
+    if n_ev < events.shape[0]:
+        e = events[n_ev]
+        e[0], e[1], e[2], e[3] = j, t, aux[A_V], x[X_X]
+        e[4], e[5], e[6] = x[X_Y], x[X_H], aux[A_PITCH]
+        return n_ev + 1
+    return n_ev
+
+
+@njit
+def _ideal_rotation(t, x, u, d, p, aux, events, n_ev):
+    """In the ideal-attitude mode the nose wheel leaves the runway when the command asks for
+    more than the ground attitude (the attitude loop is assumed able to do it)."""
+    if (p[P_IDEAL] > 0.5 and d[D_PHASE] == PHASE_THREE_WHEEL
+            and u[U_ALPHA_CMD] > p[P_PITCH_GROUND] + ROTATION_TOL):
+        n_ev = _log_event(events, n_ev, E_NOSE_LIFT, t, x, aux)
+        d[D_PHASE] = PHASE_TWO_WHEEL
+    return n_ev
 
 
 @njit
@@ -158,6 +211,8 @@ def simulate(x0, d0, p, tab, log, events):
     d = d0.copy()
     u = np.zeros(N_U)
     c = np.zeros(N_C)
+    c[C_K_F] = 1.0
+    c[C_T_ROT] = -1.0
     work = np.empty((5, N_X))
     x_new = np.empty(N_X)
     x_try = np.empty(N_X)
@@ -174,13 +229,18 @@ def simulate(x0, d0, p, tab, log, events):
     t = 0.0
 
     event_values(x, u, d, p, g0, xdot, aux)
-    open_loop_commands(t, x, aux, p, tab, c, u)
-    record(log, n_log, t, x, u, d, aux)
+    controller(t, 0, False, x, aux, d, p, tab, c, u)
+    n_ev = _ideal_rotation(t, x, u, d, p, aux, events, n_ev)
+    event_values(x, u, d, p, g0, xdot, aux)
+    record(log, n_log, t, x, u, d, aux, c, p)
     n_log += 1
     for i in range(n_steps):
         t = i * dt
         if i % n_ctrl == 0 and i > 0:
-            open_loop_commands(t, x, aux, p, tab, c, u)
+            controller(t, i // n_ctrl, False, x, aux, d, p, tab, c, u)
+            if p[P_IDEAL] > 0.5:  # the attitude, hence every event function, follows u
+                n_ev = _ideal_rotation(t, x, u, d, p, aux, events, n_ev)
+                event_values(x, u, d, p, g0, xdot, aux)
         h = dt
         while True:
             rk4_step(x, u, d, p, h, x_new, work, aux)
@@ -205,18 +265,17 @@ def simulate(x0, d0, p, tab, log, events):
             status = S_RUNNING
             for j in range(N_E):
                 if s_ev[j] <= 1.0 and g1[j] < 0.0:
-                    if n_ev < events.shape[0]:
-                        e = events[n_ev]
-                        e[0], e[1], e[2], e[3] = j, t, aux[A_V], x[X_X]
-                        e[4], e[5], e[6] = x[X_Y], x[X_H], aux[A_PITCH]
-                        n_ev += 1
+                    n_ev = _log_event(events, n_ev, j, t, x, aux)
                     s = apply_event(j, x, d, p)
                     if s != S_RUNNING:
                         status = s
             event_values(x, u, d, p, g0, xdot, aux)
+            if d[D_PHASE] == PHASE_AIRBORNE and s_ev[E_LIFTOFF] <= 1.0 and status == S_RUNNING:
+                controller(t, -1, True, x, aux, d, p, tab, c, u)
+                event_values(x, u, d, p, g0, xdot, aux)
             if n_log >= log.shape[0]:
                 return n_log, n_ev, S_LOG_FULL
-            record(log, n_log, t, x, u, d, aux)
+            record(log, n_log, t, x, u, d, aux, c, p)
             n_log += 1
             if status != S_RUNNING:
                 return n_log, n_ev, status
@@ -231,7 +290,7 @@ def simulate(x0, d0, p, tab, log, events):
             return n_log, n_ev, S_NONFINITE
         if n_log >= log.shape[0]:
             return n_log, n_ev, S_LOG_FULL
-        record(log, n_log, (i + 1) * dt, x, u, d, aux)
+        record(log, n_log, (i + 1) * dt, x, u, d, aux, c, p)
         n_log += 1
     return n_log, n_ev, S_TIME_LIMIT
 

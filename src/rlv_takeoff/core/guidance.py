@@ -1,0 +1,161 @@
+"""Longitudinal TLC guidance (9)-(23): the tracking error of [int V, V, H, H'] against the
+nominal trajectory is regulated by a time-varying gain K(t) = B_a^-1 [A_r(t) - A(t)] (16) that
+places the closed-loop poles of (15) at the scheduled natural frequency and damping (17)-(18).
+A(t), B(t) are the analytic Jacobians of (10) along the nominal (``design_model.point_mass``).
+
+On the runway the height is held by the gear, B has rank one and the law is a scalar speed
+law on the throttle, with the friction in the speed channel; airborne, both channels act.
+"""
+
+import math
+
+import numpy as np
+
+from .._jit import njit
+from .design_model import point_mass
+from .layout import (
+    C_ALPHA_CMD,
+    C_ALPHA_REF,
+    C_ANCHORED,
+    C_COND_B,
+    C_H_REF,
+    C_HDOT_REF,
+    C_INT_DV,
+    C_TAU_SHIFT,
+    C_THR_CMD,
+    C_TLC_VIOLATION,
+    C_V_REF,
+    C_WN_H,
+    C_WN_V,
+    D_GEAR_DOWN,
+    D_PHASE,
+    NOM_ALPHA,
+    NOM_DE,
+    NOM_H,
+    NOM_HDOT,
+    NOM_M,
+    NOM_THR,
+    NOM_V,
+    P_ALPHA_MAX,
+    P_ALPHA_MIN,
+    P_GUID_PERIOD,
+    P_NOM_DT,
+    P_NOM_N,
+    P_NOM_OFF,
+    P_NOM_T_LOF,
+    P_REANCHOR,
+    P_THR_MAX,
+    P_THR_MIN,
+    P_WNH_N,
+    P_WNH_OFF,
+    P_WNV_N,
+    P_WNV_OFF,
+    P_ZETA_H,
+    P_ZETA_V,
+    PHASE_AIRBORNE,
+    X_H,
+    X_THR,
+    X_VY,
+)
+from .openloop import schedule
+
+COND_LIMIT = 1e8  # beyond this B_a is taken as singular: a violation, and no height channel
+
+
+@njit
+def nominal_at(tab, p, col, tau):
+    """Nominal column ``col`` (layout.NOM_*) at nominal time tau, linear between samples."""
+    n = int(p[P_NOM_N])
+    s = min(max(tau / p[P_NOM_DT], 0.0), n - 1.0)
+    i = min(int(s), n - 2)
+    f = s - i
+    base = int(p[P_NOM_OFF]) + col * n + i
+    return tab[base] + f * (tab[base + 1] - tab[base])
+
+
+@njit
+def nominal_time(t, c, p, airborne):
+    """(tau for the trajectory, tau for the attitude program). After the actual lift-off the
+    nominal is re-anchored (if enabled) so that its lift-off coincides with ours; on the
+    runway the attitude program waits at the nominal lift-off attitude."""
+    if airborne:
+        tau = t - c[C_TAU_SHIFT]
+        return tau, tau
+    return t, min(t, p[P_NOM_T_LOF])
+
+
+@njit
+def anchor_at_liftoff(t, c, p):
+    """Called once at lift-off: shift the nominal time so the nominal lift-off is now."""
+    if c[C_ANCHORED] < 0.5:
+        c[C_ANCHORED] = 1.0
+        if p[P_REANCHOR] > 0.5:
+            c[C_TAU_SHIFT] = t - p[P_NOM_T_LOF]
+
+
+@njit
+def tlc_gain(p, V, H, H_dot, alpha, thr, m, de, airborne, gear_down, wn_V, wn_H):
+    """K(t) (2 x 4, rows [d alpha, d throttle]) and cond(B_a) at a nominal point (16).
+
+    Desired closed loop (15), (18): s^2 + 2 zeta w s + w^2 on [int dV, dV] and on [dH, dH']."""
+    K = np.zeros((2, 4))
+    r = point_mass(p, V, H, H_dot, alpha, thr, m, de, not airborne, gear_down)
+    a22, a23, a24, b21, b22 = r[2], r[3], r[4], r[5], r[6]
+    a42, a43, a44, b41, b42 = r[7], r[8], r[9], r[10], r[11]
+    l1, l2 = -wn_V * wn_V, -2.0 * p[P_ZETA_V] * wn_V
+    l3, l4 = -wn_H * wn_H, -2.0 * p[P_ZETA_H] * wn_H
+    if not airborne:  # rank-one B: a scalar speed law on the throttle
+        K[1, 0] = l1 / b22
+        K[1, 1] = (l2 - a22) / b22
+        return K, 1.0
+    det = b21 * b42 - b22 * b41
+    fro = b21 * b21 + b22 * b22 + b41 * b41 + b42 * b42
+    disc = math.sqrt(max(fro * fro - 4.0 * det * det, 0.0))
+    s_min2 = 0.5 * (fro - disc)
+    cond = math.inf if s_min2 <= 0.0 else math.sqrt((0.5 * (fro + disc)) / s_min2)
+    if not cond < COND_LIMIT:
+        return K, cond
+    # R = rows 2 and 4 of A_r - A; K = B_a^-1 R
+    R2 = (l1, l2 - a22, -a23, -a24)
+    R4 = (0.0, -a42, l3 - a43, l4 - a44)
+    for j in range(4):
+        K[0, j] = (b42 * R2[j] - b22 * R4[j]) / det
+        K[1, j] = (-b41 * R2[j] + b21 * R4[j]) / det
+    return K, cond
+
+
+@njit
+def tlc_step(t, x, aux_V, d, p, tab, c):
+    """One guidance update (every guid_period, and at lift-off): alpha_cmd and throttle_cmd
+    into the controller memory ``c``."""
+    airborne = d[D_PHASE] == PHASE_AIRBORNE
+    tau, tau_att = nominal_time(t, c, p, airborne)
+    V_ref = nominal_at(tab, p, NOM_V, tau)
+    H_ref = nominal_at(tab, p, NOM_H, tau)
+    Hd_ref = nominal_at(tab, p, NOM_HDOT, tau)
+    a_ref = nominal_at(tab, p, NOM_ALPHA, tau_att)
+    thr_ref = nominal_at(tab, p, NOM_THR, tau)
+    wn_V = schedule(tab, p[P_WNV_OFF], p[P_WNV_N], aux_V)
+    wn_H = schedule(tab, p[P_WNH_OFF], p[P_WNH_N], aux_V)
+    K, cond = tlc_gain(p, V_ref, H_ref, Hd_ref, nominal_at(tab, p, NOM_ALPHA, tau), thr_ref,
+                       nominal_at(tab, p, NOM_M, tau), nominal_at(tab, p, NOM_DE, tau),
+                       airborne, d[D_GEAR_DOWN], wn_V, wn_H)
+    if not (wn_V > 0.0 and wn_H > 0.0 and 0.0 < p[P_ZETA_V] < 1.0 and 0.0 < p[P_ZETA_H] < 1.0
+            and cond < COND_LIMIT):
+        c[C_TLC_VIOLATION] = 1.0  # (21)-(23) need 0 < zeta < 1 and omega_n > c > 0
+    e = (c[C_INT_DV], aux_V - V_ref, x[X_H] - H_ref, x[X_VY] - Hd_ref)
+    if not airborne:
+        e = (e[0], e[1], 0.0, 0.0)
+    d_alpha = K[0, 0] * e[0] + K[0, 1] * e[1] + K[0, 2] * e[2] + K[0, 3] * e[3]
+    d_thr = K[1, 0] * e[0] + K[1, 1] * e[1] + K[1, 2] * e[2] + K[1, 3] * e[3]
+    thr_cmd = thr_ref + d_thr
+    # anti-windup: stop integrating the speed error while the throttle is pinned by it
+    pinned = ((thr_cmd >= p[P_THR_MAX] and e[1] < 0.0)
+              or (thr_cmd <= p[P_THR_MIN] and e[1] > 0.0)
+              or (x[X_THR] >= p[P_THR_MAX] - 1e-9 and e[1] < 0.0))
+    if not pinned:
+        c[C_INT_DV] += e[1] * p[P_GUID_PERIOD]
+    c[C_THR_CMD] = min(p[P_THR_MAX], max(p[P_THR_MIN], thr_cmd))
+    c[C_ALPHA_CMD] = min(p[P_ALPHA_MAX], max(p[P_ALPHA_MIN], a_ref + d_alpha))
+    c[C_V_REF], c[C_H_REF], c[C_HDOT_REF], c[C_ALPHA_REF] = V_ref, H_ref, Hd_ref, a_ref
+    c[C_WN_V], c[C_WN_H], c[C_COND_B] = wn_V, wn_H, cond

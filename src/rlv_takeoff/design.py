@@ -1,0 +1,36 @@
+"""Design functions of the paper's laws, on arrays (python-control style): the second-order
+specification of TLC (19)-(20) and the closed-form MPC (25)-(28)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def second_order(rise_time_s: float, overshoot_pct: float) -> tuple[float, float]:
+    """(omega_n, zeta) of the underdamped second-order system with the given rise time (19)
+    and percent overshoot (20)."""
+    ln_s = math.log(overshoot_pct / 100.0)
+    zeta = -ln_s / math.sqrt(math.pi**2 + ln_s**2)
+    omega_n = (math.pi - math.acos(zeta)) / (rise_time_s * math.sqrt(1.0 - zeta**2))
+    return omega_n, zeta
+
+
+def mpc_prediction_matrix(n: int, h: float) -> np.ndarray:
+    """b of (25): alpha(t + k h) responds to u(t + j h), held over a step, with
+    h^2/2 + (k - 1 - j) h^2 for j < k (rows k = 1..n, columns j = 0..n-1)."""
+    k = np.arange(1, n + 1)[:, None]
+    j = np.arange(n)[None, :]
+    return np.where(j < k, h * h / 2.0 + (k - 1 - j) * h * h, 0.0)
+
+
+def mpc_gain(n: int, h: float, Q: float) -> np.ndarray:
+    """(Q b'b + I)^-1 Q b' of (28): maps the predicted error y_c - y0 to the moves."""
+    b = mpc_prediction_matrix(n, h)
+    return np.linalg.solve(Q * b.T @ b + np.eye(n), Q * b.T)
+
+
+def mpc_first_row(n: int, h: float, Q: float) -> np.ndarray:
+    """The first row of (28), the only one the controller applies (29)."""
+    return mpc_gain(n, h, Q)[0]

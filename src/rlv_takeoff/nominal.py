@@ -1,0 +1,97 @@
+"""The nominal trajectory (MODEL.md §6, the paper's Fig. 7-8): designed once per vehicle and
+scenario with the controllers' model (no uncertainty, wind or ground effect): three-wheel roll
+from rest, rotation at V_R at a constant pitch rate, then a constant-pitch climb."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .config import Scenario, Vehicle
+from .config.pack import pack
+from .core import layout as lay
+from .core.eom import derivatives
+from .kernel import run_packed
+
+
+@dataclass(frozen=True)
+class Nominal:
+    """Uniformly sampled nominal histories (columns of layout.NOMINAL_NAMES, SI)."""
+
+    dt: float
+    table: np.ndarray          # (N_NOM, n)
+    t_rotation: float
+    t_liftoff: float
+    V_R: float
+    V_authority: float
+
+    @property
+    def t(self) -> np.ndarray:
+        return self.dt * np.arange(self.table.shape[1])
+
+    def column(self, name: str) -> np.ndarray:
+        return self.table[lay.NOMINAL_NAMES.index(name)]
+
+
+def design_scenario(scenario: Scenario) -> Scenario:
+    """The controllers' view of ``scenario``: the same vehicle, runway and settings, without
+    uncertainty, wind or ground effect, flown a while past the safe altitude."""
+    data = scenario.model_dump()
+    data["uncertainty"] = {}
+    data["wind"] = {"crosswind_mps": 0.0}
+    data["ground_effect"] = {"delta": 0.0}
+    data["forces"] = {}
+    data["run"]["stop_at_H_m"] = 1.5 * scenario.run.stop_at_H_m
+    data["run"]["t_end_s"] = max(scenario.run.t_end_s, 400.0)
+    data["control"]["mode"] = "closed-loop"
+    data["control"]["attitude"] = "ideal"
+    return Scenario.model_validate(data)
+
+
+def nose_lift_authority_speed(scenario: Scenario, vehicle: Vehicle) -> float:
+    """The lowest speed at which full nose-up elevator unloads the nose wheel at the ground
+    attitude and nominal throttle (bisection on P_n = 0 of the three-wheel solve)."""
+    packed = pack(design_scenario(scenario), vehicle, mode=lay.MODE_NOMINAL)
+    x = packed.x0.copy()
+    x[lay.X_DE] = -packed.p[lay.P_DE_MAX]
+    x[lay.X_THR] = scenario.nominal.throttle
+    xdot, aux = np.empty(lay.N_X), np.empty(lay.N_A)
+    d = packed.d0.copy()
+    d[lay.D_PHASE] = lay.PHASE_THREE_WHEEL
+
+    def P_n(V: float) -> float:
+        x[lay.X_VX] = V
+        derivatives(x, np.zeros(lay.N_U), d, packed.p, xdot, aux)
+        return aux[lay.A_P_N]
+
+    lo, hi = 1.0, 400.0
+    if P_n(hi) > 0.0:
+        raise ValueError("the elevator cannot lift the nose wheel below 400 m/s")
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if P_n(mid) > 0.0 else (lo, mid)
+    return hi
+
+
+def design_nominal(scenario: Scenario, vehicle: Vehicle) -> Nominal:
+    """Fly the nominal program in the ideal-attitude mode and sample it every control period."""
+    V_auth = nose_lift_authority_speed(scenario, vehicle)
+    V_R = scenario.nominal.V_R_mps or V_auth * scenario.nominal.V_R_margin
+    packed = pack(design_scenario(scenario), vehicle, mode=lay.MODE_NOMINAL, V_R=V_R)
+    log, events, status = run_packed(packed)
+    if lay.STATUS_NAMES[status] != "safe_altitude":
+        raise ValueError(f"the nominal trajectory does not reach the safe altitude "
+                         f"({lay.STATUS_NAMES[status]}); check [nominal] and the vehicle")
+    times = {lay.EVENT_NAMES[int(e[0])]: e[1] for e in events}
+    dt = scenario.control.period_s
+    t = log[:, lay.L_T]
+    keep = np.concatenate([np.diff(t) > 0.0, [True]])  # event rows repeat a time
+    grid = dt * np.arange(int(t[-1] / dt) + 1)
+    sources = {"V": lay.L_V, "theta": lay.L_THETA, "H": lay.L_H, "H_dot": lay.L_HDOT,
+               "alpha": lay.L_ALPHA, "pitch": lay.L_PITCH, "delta_e": lay.L_DE,
+               "throttle": lay.L_THR, "m": lay.L_M}
+    table = np.array([np.interp(grid, t[keep], log[keep, sources[n]])
+                      for n in lay.NOMINAL_NAMES])
+    return Nominal(dt=dt, table=table, t_rotation=times["nose_wheel_liftoff"],
+                   t_liftoff=times["liftoff"], V_R=V_R, V_authority=V_auth)
