@@ -24,8 +24,10 @@ def _value(e: dict[str, Any] | None, key: str) -> float | None:
 
 
 def takeoff_metrics(columns: tuple[str, ...], data: np.ndarray, events: list[dict[str, Any]],
-                    status: str, *, H_safe: float) -> dict[str, Any]:
-    """success, failure_reason, lift-off and rotation points, screen height, extremes."""
+                    status: str, *, closed_loop: bool = False,
+                    tlc_violation: bool = False) -> dict[str, Any]:
+    """success, failure_reason, lift-off and rotation points, screen height, extremes; and
+    for the closed loop the tracking errors and the TLC stability check (22)-(23)."""
     col = {n: data[:, i] for i, n in enumerate(columns)}
     lof, rot = _first(events, "liftoff"), _first(events, "nose_wheel_liftoff")
     safe = _first(events, "safe_altitude")
@@ -64,5 +66,33 @@ def takeoff_metrics(columns: tuple[str, ...], data: np.ndarray, events: list[dic
         "fuel_used_kg": fuel,
         "t_end_s": float(col["t_s"][-1]),
     }
+    if closed_loop:
+        m["tlc_stability_ok"] = not tlc_violation
+    if closed_loop:
+        m.update(tracking_metrics(col))
     return {k: (None if isinstance(v, float) and not math.isfinite(v) else v)
             for k, v in m.items()}
+
+
+def _rms(x: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(x * x))) if x.size else 0.0
+
+
+def tracking_metrics(col: dict[str, np.ndarray]) -> dict[str, Any]:
+    """Errors against the nominal (H, V over the whole run) and of alpha against its command
+    while the pitch is free (two-wheel and airborne)."""
+    dH = col["H_m"] - col["H_ref_m"]
+    dV = col["V_mps"] - col["V_ref_mps"]
+    free = col["phase"] < 2.5
+    d_alpha = (col["alpha_deg"] - col["alpha_cmd_deg"])[free]
+    return {
+        "H_rms_error_m": _rms(dH),
+        "max_abs_H_error_m": float(np.abs(dH).max()),
+        "V_rms_error_mps": _rms(dV),
+        "max_abs_V_error_mps": float(np.abs(dV).max()),
+        "alpha_rms_error_deg": _rms(d_alpha),
+        "max_abs_alpha_correction_deg": float(np.abs(col["alpha_cmd_deg"]
+                                                     - col["alpha_ref_deg"]).max()),
+        "max_abs_delta_e_deg": float(np.abs(col["delta_e_deg"]).max()),
+        "max_cond_B_a": float(col["cond_B_a"].max()),
+    }

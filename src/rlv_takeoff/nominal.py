@@ -93,5 +93,5 @@ def design_nominal(scenario: Scenario, vehicle: Vehicle) -> Nominal:
                "throttle": lay.L_THR, "m": lay.L_M}
     table = np.array([np.interp(grid, t[keep], log[keep, sources[n]])
                       for n in lay.NOMINAL_NAMES])
-    return Nominal(dt=dt, table=table, t_rotation=times["nose_wheel_liftoff"],
-                   t_liftoff=times["liftoff"], V_R=V_R, V_authority=V_auth)
+    return Nominal(dt=dt, table=table, t_rotation=float(times["nose_wheel_liftoff"]),
+                   t_liftoff=float(times["liftoff"]), V_R=float(V_R), V_authority=float(V_auth))

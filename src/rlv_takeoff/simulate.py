@@ -50,7 +50,11 @@ def simulate(scenario: Scenario | str | Path, vehicle: Vehicle | None = None) ->
     events = [_event_dict(row) for row in ev]
     status_name = lay.STATUS_NAMES[status]
     metrics = takeoff_metrics(columns, data, events, status_name,
-                              H_safe=scenario.run.stop_at_H_m)
+                              closed_loop=nominal is not None,
+                              tlc_violation=bool(np.any(log[:, lay.L_TLC_VIOLATION] > 0.5)))
+    if nominal is not None:
+        metrics.update(V_R_nominal_mps=nominal.V_R, t_liftoff_nominal_s=nominal.t_liftoff,
+                       V_nose_lift_authority_mps=nominal.V_authority)
     return Result(scenario, vehicle, columns, data, events, metrics, status_name, nominal)
 
 

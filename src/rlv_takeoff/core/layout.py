@@ -181,6 +181,7 @@ LOG_COLUMNS = (
     ("H_ref_m", 1.0), ("V_ref_mps", 1.0), ("H_dot_ref_mps", 1.0), ("alpha_ref_deg", _DEG),
     ("alpha_cmd_deg", _DEG), ("thrust_cmd_N", 1.0), ("K_F_hat", 1.0),
     ("omega_n_V_rad_s", 1.0), ("omega_n_H_rad_s", 1.0), ("cond_B_a", 1.0),
+    ("tlc_violation", 1.0),
 )
 (L_T, L_X, L_Y, L_H, L_HDOT, L_V, L_THETA, L_PSI_V, L_ALPHA, L_BETA, L_GAMMA_V,
  L_PITCH, L_YAW, L_ROLL, L_WX, L_WY, L_WZ, L_M, L_T_N, L_THR, L_THR_CMD,
@@ -188,6 +189,6 @@ LOG_COLUMNS = (
  L_P_N, L_P_ML, L_P_MR, L_Q_FRIC, L_F_SIDE, L_V_AIR, L_Q_BAR, L_LIFT, L_DRAG, L_SIDE,
  L_MX, L_MY, L_MZ, L_K_GE, L_WIND_Z, L_GEAR_DOWN, L_PHASE,
  L_H_REF, L_V_REF, L_HDOT_REF, L_ALPHA_REF, L_ALPHA_CMD, L_THRUST_CMD, L_K_F,
- L_WN_V, L_WN_H, L_COND_B,
+ L_WN_V, L_WN_H, L_COND_B, L_TLC_VIOLATION,
  ) = range(len(LOG_COLUMNS))
 N_L = len(LOG_COLUMNS)

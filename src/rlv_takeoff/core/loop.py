@@ -40,6 +40,7 @@ from .layout import (
     C_HDOT_REF,
     C_K_F,
     C_T_ROT,
+    C_TLC_VIOLATION,
     C_V_REF,
     C_WN_H,
     C_WN_V,
@@ -91,6 +92,7 @@ from .layout import (
     L_THR,
     L_THR_CMD,
     L_THRUST_CMD,
+    L_TLC_VIOLATION,
     L_V,
     L_V_AIR,
     L_V_REF,
@@ -172,6 +174,7 @@ def record(log, n, t, x, u, d, aux, c, p):
     r[L_ALPHA_REF], r[L_ALPHA_CMD] = c[C_ALPHA_REF], u[U_ALPHA_CMD]
     r[L_THRUST_CMD], r[L_K_F] = u[U_THR] * p[P_T_MAX], c[C_K_F]
     r[L_WN_V], r[L_WN_H], r[L_COND_B] = c[C_WN_V], c[C_WN_H], c[C_COND_B]
+    r[L_TLC_VIOLATION] = c[C_TLC_VIOLATION]
 
 
 @njit
