@@ -1,9 +1,31 @@
-"""The numba decorator used by every core kernel.
+"""The numba decorator used by every core kernel, and where its compiled code is cached.
 
-``cache=True`` keeps compiled kernels on disk between processes; with ``NUMBA_DISABLE_JIT=1``
-numba hands back the plain Python functions, so the core can be debugged and covered.
+``cache=True`` keeps compiled kernels on disk between processes. Numba invalidates a cached
+kernel only when its own file changes, not when a kernel it calls (and inlines) from another
+file does; so the cache lives in a folder named by a hash of the whole core's source, and any
+edit to the core starts a fresh one. ``NUMBA_CACHE_DIR`` still chooses the parent folder. With
+``NUMBA_DISABLE_JIT=1`` numba hands back the plain Python functions, so the core can be
+debugged and covered.
 """
+
+import hashlib
+import os
+from pathlib import Path
 
 import numba
 
+
+def _core_cache_dir() -> str:
+    here = Path(__file__).parent
+    digest = hashlib.sha256()
+    for path in sorted([here / "_jit.py", *(here / "core").glob("*.py")]):
+        digest.update(path.name.encode())
+        digest.update(path.read_bytes())
+    base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"),
+        "rlv_takeoff")
+    return os.path.join(base, f"numba-{numba.__version__}-{digest.hexdigest()[:16]}")
+
+
+numba.config.CACHE_DIR = _core_cache_dir()
 njit = numba.njit(cache=True, nogil=True, error_model="numpy")

@@ -8,11 +8,19 @@ from typing import Any
 import numpy as np
 
 SCREEN_HEIGHT_M = 10.7  # 35 ft
+BETA_MIN_AIRSPEED_MPS = 20.0  # below this the sideslip of a slow vehicle means little
 FAILURES = {"tail_strike": "tail strike", "runway_excursion": "runway excursion",
             "runway_overrun": "runway overrun",
             "ground_contact_after_liftoff": "ground contact after lift-off",
             "time_limit": "time limit before the safe altitude",
             "non_finite_state": "non-finite state", "log_full": "recorder full"}
+
+
+def _at_event(col: dict[str, np.ndarray], event: dict[str, Any] | None, name: str) -> float | None:
+    if event is None:
+        return None
+    i = int(np.searchsorted(col["t_s"], event["t_s"]))
+    return float(col[name][min(i, col[name].size - 1)])
 
 
 def _first(events: list[dict[str, Any]], name: str) -> dict[str, Any] | None:
@@ -42,6 +50,7 @@ def takeoff_metrics(columns: tuple[str, ...], data: np.ndarray, events: list[dic
     i_s = int(screen[0]) if screen.size else None
     fuel = float(col["mass_kg"][0] - col["mass_kg"][-1])
     mains = np.minimum(col["P_ml_N"], col["P_mr_N"])[ground]
+    flowing = col["V_air_mps"] > BETA_MIN_AIRSPEED_MPS
     m: dict[str, Any] = {
         "success": success,
         "failure_reason": reason,
@@ -62,6 +71,11 @@ def takeoff_metrics(columns: tuple[str, ...], data: np.ndarray, events: list[dic
         "max_alpha_deg": float(col["alpha_deg"].max()),
         "tail_strike": tail,
         "max_abs_Y_ground_m": float(np.abs(col["Y_m"][ground]).max()) if ground.any() else 0.0,
+        "psi_liftoff_deg": _at_event(col, lof, "yaw_deg"),
+        "max_abs_beta_deg": float(np.abs(col["beta_deg"][flowing]).max()) if flowing.any()
+        else 0.0,
+        "max_abs_roll_deg": float(np.abs(col["roll_deg"]).max()),
+        "Y_final_m": float(col["Y_m"][-1]),
         "min_main_leg_load_N": float(mains.min()) if mains.size else None,
         "fuel_used_kg": fuel,
         "t_end_s": float(col["t_s"][-1]),

@@ -293,6 +293,26 @@ class Run(Strict):
         return self
 
 
+class Lateral(Strict):
+    """Lateral guidance (24), coupled lateral MPC (33)-(38) and allocation (32), (39)."""
+
+    V_on_mps: NonNeg = 10.0
+    k1_deg_per_m: NonNeg = 0.4
+    k2_deg_per_mps: NonNeg = 1.5
+    k3_deg_per_m_s: NonNeg = 0.02
+    beta_max_deg: Annotated[float, Field(gt=0.0, le=30.0)] = 3.0
+    Q: Pos = 100.0
+    K_beta: float = 0.3
+    V1_mps: NonNeg = 20.0
+    V2_mps: Pos = 60.0
+
+    @model_validator(mode="after")
+    def _band(self) -> Lateral:
+        if self.V2_mps <= self.V1_mps:
+            raise ValueError(f"V2_mps = {self.V2_mps} must exceed V1_mps = {self.V1_mps}")
+        return self
+
+
 class Scenario(Strict):
     """A scenario file: the vehicle, where it starts, what acts on it, how it is flown."""
 
@@ -311,6 +331,7 @@ class Scenario(Strict):
     nominal: NominalDesign = NominalDesign()
     guidance: Guidance = Guidance()
     mpc: MPC = MPC()
+    lateral: Lateral = Lateral()
     run: Run = Run()
 
     @model_validator(mode="after")

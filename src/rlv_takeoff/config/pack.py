@@ -88,6 +88,10 @@ def _params(s: Scenario, v: Vehicle, tables: dict[str, float], mode: float,
         "mpc_n": float(s.mpc.horizon_steps), "kf_tau": s.mpc.K_F_tau_s,
         "kf_min": s.mpc.K_F_limits[0], "kf_max": s.mpc.K_F_limits[1],
         "kf_u_min": s.mpc.K_F_min_delta_e_deg * RAD,
+        "lat_V_on": s.lateral.V_on_mps, "lat_k1": s.lateral.k1_deg_per_m * RAD,
+        "lat_k2": s.lateral.k2_deg_per_mps * RAD, "lat_k3": s.lateral.k3_deg_per_m_s * RAD,
+        "beta_max": s.lateral.beta_max_deg * RAD, "K_beta": s.lateral.K_beta,
+        "alloc_V1": s.lateral.V1_mps, "alloc_V2": s.lateral.V2_mps,
     }
     for prefix, name in (("de", "elevator"), ("dr", "rudder"), ("da", "aileron"),
                          ("dnw", "nose_wheel")):
@@ -123,10 +127,11 @@ def _tables(s: Scenario, nominal: Nominal | None) -> tuple[np.ndarray, dict[str,
     for key, ch in (("wnV", sp), ("wnH", ht)):
         wn = [second_order(tr, ch.overshoot_pct)[0] for tr in ch.rise_time_s]
         put(key, np.concatenate([ch.V_mps, wn]), len(ch.V_mps))
-    g = mpc_first_row(s.mpc.horizon_steps, s.control.period_s, s.mpc.Q)
-    put("mpc_row", g, -1)
-    offsets["mpc_sum_g"] = float(g.sum())
-    offsets["mpc_sum_gk"] = float(g @ np.arange(1, g.size + 1))
+    for key, Q in (("mpc", s.mpc.Q), ("latmpc", s.lateral.Q)):
+        g = mpc_first_row(s.mpc.horizon_steps, s.control.period_s, Q)
+        put(f"{key}_row", g, -1)
+        offsets[f"{key}_sum_g"] = float(g.sum())
+        offsets[f"{key}_sum_gk"] = float(g @ np.arange(1, g.size + 1))
     table = nominal.table if nominal is not None else np.zeros((lay.N_NOM, 2))
     put("nom", table, table.shape[1])
     return np.concatenate(parts), offsets
@@ -143,6 +148,10 @@ def initial_phase(s: Scenario, v: Vehicle) -> float:
         raise ConfigError(
             f"initial.pitch_deg = {pitch}: on the runway (H_m = 0) the pitch must lie in "
             f"[{g.pitch_ground_deg}, {g.pitch_tail_strike_deg}) deg")
+    margin = 0.5 * (s.runway.width_m - g.b_w_m)
+    if abs(ini.Y_m) >= margin:
+        raise ConfigError(f"initial.Y_m = {ini.Y_m}: on the runway |Y_m| must be below "
+                          f"{margin} m (half the width less half the track)")
     for key, value in (("roll_deg", ini.roll_deg), ("theta_deg", ini.theta_deg)):
         if value != 0.0:
             raise ConfigError(f"initial.{key} = {value}: must be 0 on the runway (H_m = 0)")

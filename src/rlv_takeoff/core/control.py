@@ -2,15 +2,37 @@
 the nominal-trajectory program (MODEL.md §6), or the paper's closed loop (TLC guidance every
 guid_period, MPC/IMPC pitch control every control period)."""
 
+import math
+
 from .._jit import njit
-from .guidance import anchor_at_liftoff, nominal_at, nominal_time, tlc_step
+from .allocation import allocate
+from .guidance import (
+    anchor_at_liftoff,
+    lateral_pid_step,
+    nominal_at,
+    nominal_time,
+    tlc_step,
+    update_references,
+)
 from .layout import (
     A_ALPHA,
+    A_BETA,
+    A_BETA_DOT,
+    A_BETA_G,
+    A_BETA_G_DOT,
+    A_GAMMA_V,
+    A_PITCH,
     A_THETA,
     A_THETA_DOT,
     A_V,
+    A_YAW,
     C_ALPHA_CMD,
+    C_BETA_CMD,
     C_K_F,
+    C_K_L,
+    C_LAT_ON,
+    C_MXC,
+    C_MYC,
     C_PREV_OK,
     C_T_ROT,
     C_THR_CMD,
@@ -40,9 +62,13 @@ from .layout import (
     U_DR,
     U_THR,
     X_DE,
+    X_VZ,
+    X_WX,
+    X_WY,
     X_WZ,
+    X_Y,
 )
-from .mpc import elevator_for, modelled_moments, mpc_acceleration, update_K_F
+from .mpc import elevator_for, lateral_mpc, modelled_moments, mpc_acceleration, update_K_F
 from .openloop import open_loop_commands
 
 ROTATION_TOL = 1e-6  # rad: an alpha command this far above the ground attitude rotates
@@ -61,6 +87,33 @@ def _nominal_program(t, aux, p, c):
 
 
 @njit
+def _lateral(tick, liftoff_now, x, aux, p, c, u, airborne):
+    """Lateral guidance every guidance period, lateral MPC and allocation every control tick."""
+    n_guid = max(1, int(p[P_GUID_PERIOD] / p[P_CONTROL_PERIOD] + 0.5))
+    if tick % n_guid == 0 or liftoff_now:
+        lateral_pid_step(x[X_Y], x[X_VZ], aux[A_V], p, c)
+    u[U_BETA_CMD] = c[C_BETA_CMD]
+    if p[P_IDEAL] > 0.5:
+        return
+    alpha = aux[A_ALPHA]
+    gamma_V_dot = x[X_WX] * math.cos(alpha) - x[X_WY] * math.sin(alpha)
+    # on the runway the tyres steer by the sideslip against the ground track, in the air the
+    # aerodynamic sideslip is what the side force and the weathervane act on; until the
+    # lateral guidance starts the yaw channel holds the runway heading (the ground sideslip of
+    # a vehicle barely rolling means nothing)
+    if airborne:
+        y, y_dot, y_cmd = aux[A_BETA], aux[A_BETA_DOT], c[C_BETA_CMD]
+    elif c[C_LAT_ON] > 0.5:
+        y, y_dot, y_cmd = aux[A_BETA_G], aux[A_BETA_G_DOT], c[C_BETA_CMD]
+    else:
+        y, y_dot, y_cmd = aux[A_YAW], x[X_WY] / math.cos(aux[A_PITCH]), 0.0
+    acc_yaw, acc_roll = lateral_mpc(y_cmd, y, y_dot, aux[A_GAMMA_V], gamma_V_dot, alpha,
+                                    airborne, p)
+    (u[U_DNW], u[U_DR], u[U_DA], c[C_K_L], c[C_MYC],
+     c[C_MXC]) = allocate(acc_yaw, acc_roll, x, aux, p, airborne)
+
+
+@njit
 def controller(t, tick, liftoff_now, x, aux, d, p, tab, c, u):
     """Fill the commands u at a control tick; ``liftoff_now`` forces a guidance update
     (MODEL.md §10 pitfall 1)."""
@@ -71,6 +124,8 @@ def controller(t, tick, liftoff_now, x, aux, d, p, tab, c, u):
     u[U_DR], u[U_DA], u[U_DNW], u[U_BETA_CMD] = 0.0, 0.0, 0.0, 0.0
     phase = d[D_PHASE]
     airborne = phase == PHASE_AIRBORNE
+    if mode != MODE_NOMINAL:
+        _lateral(tick, liftoff_now, x, aux, p, c, u, airborne)
     if mode == MODE_NOMINAL:
         alpha_cmd = _nominal_program(t, aux, p, c)
         u[U_THR] = p[P_NOM_THR]
@@ -81,6 +136,8 @@ def controller(t, tick, liftoff_now, x, aux, d, p, tab, c, u):
         n_guid = max(1, int(p[P_GUID_PERIOD] / p[P_CONTROL_PERIOD] + 0.5))
         if tick % n_guid == 0 or liftoff_now:
             tlc_step(t, x, aux[A_V], d, p, tab, c)
+        else:
+            update_references(t, d, p, tab, c)
         alpha_cmd = c[C_ALPHA_CMD]
         u[U_THR] = c[C_THR_CMD]
         _, tau_att = nominal_time(t, c, p, airborne)

@@ -37,6 +37,9 @@ from .gear import gear_loads
 from .layout import (
     A_ALPHA,
     A_BETA,
+    A_BETA_DOT,
+    A_BETA_G,
+    A_BETA_G_DOT,
     A_D,
     A_F_SIDE,
     A_GAMMA_V,
@@ -121,13 +124,29 @@ from .wind import wind_earth
 
 
 @njit
-def ideal_attitude(x, u, d, p, ax, ay, az):
-    """C_bg of the ideal-attitude mode for the air-relative velocity (ax, ay, az)."""
+def sideslip_and_rate(u, v, w, ax, ay, az, wx, wy, wz):
+    """(beta, beta') of a body-axis velocity (u, v, w) whose earth-frame derivative has body
+    components (ax, ay, az): d(v_b)/dt = (ax, ay, az) - omega x v_b. Zero at rest."""
+    V = math.sqrt(u * u + v * v + w * w)
+    if V <= 0.0:
+        return 0.0, 0.0
+    ud = ax - (wy * w - wz * v)
+    vd = ay - (wz * u - wx * w)
+    wd = az - (wx * v - wy * u)
+    Vd = (u * ud + v * vd + w * wd) / V
+    beta = math.asin(min(1.0, max(-1.0, w / V)))
+    return beta, (wd * V - w * Vd) / (V * V * math.cos(beta))
+
+
+@njit
+def ideal_attitude(x, u, d, p, ax, ay, az, gx, gz):
+    """C_bg of the ideal-attitude mode: airborne, at (alpha_cmd, beta_cmd) to the air velocity
+    (ax, ay, az); on the runway, beta_cmd to the left of the ground track (gx, gz)."""
     Vh = math.sqrt(ax * ax + az * az)
     if d[D_PHASE] == PHASE_AIRBORNE and Vh > 0.0:
         return dcm_flying(u[U_ALPHA_CMD], u[U_BETA_CMD], math.atan2(ay, Vh), math.atan2(-az, ax))
-    if Vh > 0.0:
-        psi = math.atan2(-az, ax) + u[U_BETA_CMD]
+    if gx * gx + gz * gz > 0.0:
+        psi = math.atan2(-gz, gx) + u[U_BETA_CMD]
     else:
         psi, _, _ = euler_from_dcm(dcm_bg(x[X_Q0], x[X_Q1], x[X_Q2], x[X_Q3]))
     pitch = p[P_PITCH_GROUND]
@@ -145,7 +164,7 @@ def derivatives(x, u, d, p, xdot, aux):
     vx, vy, vz = x[X_VX], x[X_VY], x[X_VZ]
     gx, gy, gz = wind_earth(p, d)
     if ideal:
-        C = ideal_attitude(x, u, d, p, vx - gx, vy - gy, vz - gz)
+        C = ideal_attitude(x, u, d, p, vx - gx, vy - gy, vz - gz, vx, vz)
     else:
         C = dcm_bg(x[X_Q0], x[X_Q1], x[X_Q2], x[X_Q3])
     psi, pitch, roll = euler_from_dcm(C)
@@ -224,6 +243,11 @@ def derivatives(x, u, d, p, xdot, aux):
     aux[A_K_GE], aux[A_WIND_Z] = k_ge, gz
     aux[A_MX_AERO], aux[A_MY_AERO], aux[A_MZ_AERO] = Mx, My, Mz
     aux[A_RHO] = rho
+    # sideslip and its rate against the air (steady wind) and against the ground
+    ax, ay, az = to_body(C, xdot[X_VX], xdot[X_VY], xdot[X_VZ])
+    ua, va, wa = to_body(C, vx - gx, vy - gy, vz - gz)
+    _, aux[A_BETA_DOT] = sideslip_and_rate(ua, va, wa, ax, ay, az, wx, wy, wz)
+    aux[A_BETA_G], aux[A_BETA_G_DOT] = sideslip_and_rate(ub, vb, wb, ax, ay, az, wx, wy, wz)
     aux[A_THETA_DOT] = 0.0
     if V > 0.0 and abs(theta) < 0.5 * math.pi:
         Vdot = (vx * xdot[X_VX] + vy * xdot[X_VY] + vz * xdot[X_VZ]) / V

@@ -53,6 +53,32 @@ def _unit_moment(x, y, z, fr, side):
 
 
 @njit
+def _wheel_sets(p, ub, vb, wb, wx, wy, wz, steer):
+    """(friction, side force, unit moment x, y, z) per unit load of the nose, left and right
+    main wheel sets."""
+    a_n, a_m, h1, h2, hb = p[P_A_N], p[P_A_M], p[P_H_1], p[P_H_2], 0.5 * p[P_B_W]
+    fr_n, s_n = _wheel(p, a_n, -h1, 0.0, ub, vb, wb, wx, wy, wz, steer)
+    fr_l, s_l = _wheel(p, -a_m, -h2, -hb, ub, vb, wb, wx, wy, wz, 0.0)
+    fr_r, s_r = _wheel(p, -a_m, -h2, hb, ub, vb, wb, wx, wy, wz, 0.0)
+    mx_n, my_n, mz_n = _unit_moment(a_n, -h1, 0.0, fr_n, s_n)
+    mx_l, my_l, mz_l = _unit_moment(-a_m, -h2, -hb, fr_l, s_l)
+    mx_r, my_r, mz_r = _unit_moment(-a_m, -h2, hb, fr_r, s_r)
+    return (fr_n, s_n, mx_n, my_n, mz_n, fr_l, s_l, mx_l, my_l, mz_l,
+            fr_r, s_r, mx_r, my_r, mz_r)
+
+
+@njit
+def yaw_moment_at_loads(p, P_n, P_ml, P_mr, ub, vb, wb, wx, wy, wz):
+    """(yaw moment of the gear with the nose wheel straight, nose-wheel steering effectiveness
+    dM_y/d(delta_nw) per radian) at known loads: the controllers' view of the tyres."""
+    w = _wheel_sets(p, ub, vb, wb, wx, wy, wz, 0.0)
+    My = P_n * w[3] + P_ml * w[8] + P_mr * w[13]
+    # d(side)/d(steer) = C_s while the tyre is not saturated; the moment arm is -a_n
+    unsaturated = abs(w[1]) < p[P_SIDE_MAX]
+    return My, -p[P_A_N] * p[P_C_S] * P_n if unsaturated else 0.0
+
+
+@njit
 def gear_loads(p, phase, ub, vb, wb, wx, wy, wz, steer, pitch, pitch_rate,
                Fy_other, Mx_other, My_other, Mz_other):
     """Support forces and the resulting gear force (ground-plane axes) and body moment.
@@ -64,13 +90,8 @@ def gear_loads(p, phase, ub, vb, wb, wx, wy, wz, steer, pitch, pitch_rate,
     """
     if phase != PHASE_THREE_WHEEL and phase != PHASE_TWO_WHEEL:
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-    a_n, a_m, h1, h2, hb = p[P_A_N], p[P_A_M], p[P_H_1], p[P_H_2], 0.5 * p[P_B_W]
-    fr_n, s_n = _wheel(p, a_n, -h1, 0.0, ub, vb, wb, wx, wy, wz, steer)
-    fr_l, s_l = _wheel(p, -a_m, -h2, -hb, ub, vb, wb, wx, wy, wz, 0.0)
-    fr_r, s_r = _wheel(p, -a_m, -h2, hb, ub, vb, wb, wx, wy, wz, 0.0)
-    mx_n, my_n, mz_n = _unit_moment(a_n, -h1, 0.0, fr_n, s_n)
-    mx_l, my_l, mz_l = _unit_moment(-a_m, -h2, -hb, fr_l, s_l)
-    mx_r, my_r, mz_r = _unit_moment(-a_m, -h2, hb, fr_r, s_r)
+    (fr_n, s_n, mx_n, my_n, mz_n, fr_l, s_l, mx_l, my_l, mz_l,
+     fr_r, s_r, mx_r, my_r, mz_r) = _wheel_sets(p, ub, vb, wb, wx, wy, wz, steer)
     # wings level: gamma'' = omega_x' - tan(pitch) omega_y' - sec^2(pitch) pitch' omega_y = 0
     t = math.tan(pitch)
     Jx, Jy = p[P_J_X], p[P_J_Y]

@@ -17,10 +17,13 @@ from .layout import (
     C_ALPHA_CMD,
     C_ALPHA_REF,
     C_ANCHORED,
+    C_BETA_CMD,
     C_COND_B,
     C_H_REF,
     C_HDOT_REF,
     C_INT_DV,
+    C_INT_DY,
+    C_LAT_ON,
     C_TAU_SHIFT,
     C_THR_CMD,
     C_TLC_VIOLATION,
@@ -38,7 +41,12 @@ from .layout import (
     NOM_V,
     P_ALPHA_MAX,
     P_ALPHA_MIN,
+    P_BETA_MAX,
     P_GUID_PERIOD,
+    P_LAT_K1,
+    P_LAT_K2,
+    P_LAT_K3,
+    P_LAT_V_ON,
     P_NOM_DT,
     P_NOM_N,
     P_NOM_OFF,
@@ -125,15 +133,23 @@ def tlc_gain(p, V, H, H_dot, alpha, thr, m, de, airborne, gear_down, wn_V, wn_H)
 
 
 @njit
+def update_references(t, d, p, tab, c):
+    """The nominal V, H, H' and alpha at time t into ``c`` (logged every control period)."""
+    tau, tau_att = nominal_time(t, c, p, d[D_PHASE] == PHASE_AIRBORNE)
+    c[C_V_REF] = nominal_at(tab, p, NOM_V, tau)
+    c[C_H_REF] = nominal_at(tab, p, NOM_H, tau)
+    c[C_HDOT_REF] = nominal_at(tab, p, NOM_HDOT, tau)
+    c[C_ALPHA_REF] = nominal_at(tab, p, NOM_ALPHA, tau_att)
+    return tau
+
+
+@njit
 def tlc_step(t, x, aux_V, d, p, tab, c):
     """One guidance update (every guid_period, and at lift-off): alpha_cmd and throttle_cmd
     into the controller memory ``c``."""
     airborne = d[D_PHASE] == PHASE_AIRBORNE
-    tau, tau_att = nominal_time(t, c, p, airborne)
-    V_ref = nominal_at(tab, p, NOM_V, tau)
-    H_ref = nominal_at(tab, p, NOM_H, tau)
-    Hd_ref = nominal_at(tab, p, NOM_HDOT, tau)
-    a_ref = nominal_at(tab, p, NOM_ALPHA, tau_att)
+    tau = update_references(t, d, p, tab, c)
+    V_ref, H_ref, Hd_ref, a_ref = c[C_V_REF], c[C_H_REF], c[C_HDOT_REF], c[C_ALPHA_REF]
     thr_ref = nominal_at(tab, p, NOM_THR, tau)
     wn_V = schedule(tab, p[P_WNV_OFF], p[P_WNV_N], aux_V)
     wn_H = schedule(tab, p[P_WNH_OFF], p[P_WNH_N], aux_V)
@@ -157,5 +173,22 @@ def tlc_step(t, x, aux_V, d, p, tab, c):
         c[C_INT_DV] += e[1] * p[P_GUID_PERIOD]
     c[C_THR_CMD] = min(p[P_THR_MAX], max(p[P_THR_MIN], thr_cmd))
     c[C_ALPHA_CMD] = min(p[P_ALPHA_MAX], max(p[P_ALPHA_MIN], a_ref + d_alpha))
-    c[C_V_REF], c[C_H_REF], c[C_HDOT_REF], c[C_ALPHA_REF] = V_ref, H_ref, Hd_ref, a_ref
     c[C_WN_V], c[C_WN_H], c[C_COND_B] = wn_V, wn_H, cond
+
+
+@njit
+def lateral_pid_step(y, y_dot, V, p, c):
+    """Lateral guidance (24): beta_c = k1 dY + k2 dY' + k3 int dY from the runway centreline,
+    switched on (and latched) once V reaches lat_V_on; saturated at beta_max, with the integral
+    frozen while the command is pinned in its direction (anti-windup). beta_c > 0 puts the
+    nose left of the velocity, so the tyres and the side force steer the path left."""
+    if c[C_LAT_ON] < 0.5:
+        if V < p[P_LAT_V_ON]:
+            c[C_BETA_CMD] = 0.0
+            return
+        c[C_LAT_ON] = 1.0
+    raw = p[P_LAT_K1] * y + p[P_LAT_K2] * y_dot + p[P_LAT_K3] * c[C_INT_DY]
+    lim = p[P_BETA_MAX]
+    if not ((raw >= lim and y > 0.0) or (raw <= -lim and y < 0.0)):
+        c[C_INT_DY] += y * p[P_GUID_PERIOD]
+    c[C_BETA_CMD] = min(lim, max(-lim, raw))

@@ -76,6 +76,9 @@ PARAM_NAMES = (
     # MPC (25)-(29): horizon, first-row gains; IMPC (30)-(31) estimator
     "mpc_n", "mpc_row_off", "mpc_sum_g", "mpc_sum_gk", "kf_tau", "kf_min", "kf_max",
     "kf_u_min",
+    # lateral guidance (24), lateral MPC (33)-(38), allocation (32), (39)
+    "lat_V_on", "lat_k1", "lat_k2", "lat_k3", "beta_max", "latmpc_row_off", "latmpc_sum_g",
+    "latmpc_sum_gk", "K_beta", "alloc_V1", "alloc_V2",
 )
 (P_J_X, P_J_Y, P_J_Z, P_S, P_B, P_C_A,
  P_CL_0, P_CL_ALPHA, P_CL_DE, P_CD_0_DOWN, P_CD_0_UP, P_CD_K,
@@ -102,6 +105,8 @@ PARAM_NAMES = (
  P_THR_MIN, P_THR_MAX, P_ALPHA_MIN, P_ALPHA_MAX,
  P_MPC_N, P_MPC_ROW_OFF, P_MPC_SUM_G, P_MPC_SUM_GK, P_KF_TAU, P_KF_MIN, P_KF_MAX,
  P_KF_U_MIN,
+ P_LAT_V_ON, P_LAT_K1, P_LAT_K2, P_LAT_K3, P_BETA_MAX, P_LATMPC_ROW_OFF, P_LATMPC_SUM_G,
+ P_LATMPC_SUM_GK, P_K_BETA, P_ALLOC_V1, P_ALLOC_V2,
  ) = range(len(PARAM_NAMES))
 N_P = len(PARAM_NAMES)
 MODE_OPEN_LOOP, MODE_CLOSED_LOOP, MODE_NOMINAL = 0.0, 1.0, 2.0
@@ -118,12 +123,12 @@ AUX_NAMES = (
     "V", "theta", "psi_V", "alpha", "beta", "gamma_V", "V_air", "q_bar",
     "pitch", "yaw", "roll", "L", "D", "Z", "T", "P_n", "P_ml", "P_mr",
     "Q_friction", "F_side", "k_ge", "wind_z", "M_x_aero", "M_y_aero", "M_z_aero",
-    "theta_dot", "rho",
+    "theta_dot", "rho", "beta_dot", "beta_g", "beta_g_dot",
 )
 (A_V, A_THETA, A_PSI_V, A_ALPHA, A_BETA, A_GAMMA_V, A_V_AIR, A_Q_BAR,
  A_PITCH, A_YAW, A_ROLL, A_L, A_D, A_Z, A_T, A_P_N, A_P_ML, A_P_MR,
  A_Q_FRICTION, A_F_SIDE, A_K_GE, A_WIND_Z, A_MX_AERO, A_MY_AERO, A_MZ_AERO,
- A_THETA_DOT, A_RHO,
+ A_THETA_DOT, A_RHO, A_BETA_DOT, A_BETA_G, A_BETA_G_DOT,
  ) = range(len(AUX_NAMES))
 N_A = len(AUX_NAMES)
 
@@ -135,11 +140,14 @@ CTRL_NAMES = (
     "alpha_cmd", "thr_cmd", "omega_n_V", "omega_n_H", "cond_B", "tlc_violation",
     # pitch control: IMPC estimate and the previous step's modelled moments
     "K_F", "prev_ok", "prev_omega_z", "prev_MF", "prev_uT", "prev_phase", "t_rotation",
+    # lateral: guidance integral and switch, command, moments demanded, allocation factor
+    "int_dY", "lat_on", "beta_cmd", "M_yc", "M_xc", "k_l",
 )
 (C_HOLD_ENGAGED, C_HOLD_INTEGRAL,
  C_INT_DV, C_TAU_SHIFT, C_ANCHORED, C_T_GUID, C_V_REF, C_H_REF, C_HDOT_REF, C_ALPHA_REF,
  C_ALPHA_CMD, C_THR_CMD, C_WN_V, C_WN_H, C_COND_B, C_TLC_VIOLATION,
  C_K_F, C_PREV_OK, C_PREV_WZ, C_PREV_MF, C_PREV_UT, C_PREV_PHASE, C_T_ROT,
+ C_INT_DY, C_LAT_ON, C_BETA_CMD, C_MYC, C_MXC, C_K_L,
  ) = range(len(CTRL_NAMES))
 N_C = len(CTRL_NAMES)
 
@@ -182,6 +190,7 @@ LOG_COLUMNS = (
     ("alpha_cmd_deg", _DEG), ("thrust_cmd_N", 1.0), ("K_F_hat", 1.0),
     ("omega_n_V_rad_s", 1.0), ("omega_n_H_rad_s", 1.0), ("cond_B_a", 1.0),
     ("tlc_violation", 1.0),
+    ("beta_cmd_deg", _DEG), ("M_yc_Nm", 1.0), ("M_xc_Nm", 1.0), ("k_l", 1.0),
 )
 (L_T, L_X, L_Y, L_H, L_HDOT, L_V, L_THETA, L_PSI_V, L_ALPHA, L_BETA, L_GAMMA_V,
  L_PITCH, L_YAW, L_ROLL, L_WX, L_WY, L_WZ, L_M, L_T_N, L_THR, L_THR_CMD,
@@ -189,6 +198,6 @@ LOG_COLUMNS = (
  L_P_N, L_P_ML, L_P_MR, L_Q_FRIC, L_F_SIDE, L_V_AIR, L_Q_BAR, L_LIFT, L_DRAG, L_SIDE,
  L_MX, L_MY, L_MZ, L_K_GE, L_WIND_Z, L_GEAR_DOWN, L_PHASE,
  L_H_REF, L_V_REF, L_HDOT_REF, L_ALPHA_REF, L_ALPHA_CMD, L_THRUST_CMD, L_K_F,
- L_WN_V, L_WN_H, L_COND_B, L_TLC_VIOLATION,
+ L_WN_V, L_WN_H, L_COND_B, L_TLC_VIOLATION, L_BETA_CMD, L_MYC, L_MXC, L_K_L,
  ) = range(len(LOG_COLUMNS))
 N_L = len(LOG_COLUMNS)

@@ -39,6 +39,9 @@ from .layout import (
     C_H_REF,
     C_HDOT_REF,
     C_K_F,
+    C_K_L,
+    C_MXC,
+    C_MYC,
     C_T_ROT,
     C_TLC_VIOLATION,
     C_V_REF,
@@ -52,6 +55,7 @@ from .layout import (
     L_ALPHA_CMD,
     L_ALPHA_REF,
     L_BETA,
+    L_BETA_CMD,
     L_COND_B,
     L_DA,
     L_DA_CMD,
@@ -71,10 +75,13 @@ from .layout import (
     L_HDOT_REF,
     L_K_F,
     L_K_GE,
+    L_K_L,
     L_LIFT,
     L_M,
     L_MX,
+    L_MXC,
     L_MY,
+    L_MYC,
     L_MZ,
     L_P_ML,
     L_P_MR,
@@ -124,6 +131,7 @@ from .layout import (
     S_RUNNING,
     S_TIME_LIMIT,
     U_ALPHA_CMD,
+    U_BETA_CMD,
     U_DA,
     U_DE,
     U_DNW,
@@ -175,6 +183,7 @@ def record(log, n, t, x, u, d, aux, c, p):
     r[L_THRUST_CMD], r[L_K_F] = u[U_THR] * p[P_T_MAX], c[C_K_F]
     r[L_WN_V], r[L_WN_H], r[L_COND_B] = c[C_WN_V], c[C_WN_H], c[C_COND_B]
     r[L_TLC_VIOLATION] = c[C_TLC_VIOLATION]
+    r[L_BETA_CMD], r[L_MYC], r[L_MXC], r[L_K_L] = u[U_BETA_CMD], c[C_MYC], c[C_MXC], c[C_K_L]
 
 
 @njit

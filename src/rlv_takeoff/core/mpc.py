@@ -12,6 +12,8 @@ The moment demand J_z u becomes an elevator deflection after the modelled non-el
 estimate K_F of the ground-effect factor (30)-(31).
 """
 
+import math
+
 from .._jit import njit
 from .design_model import pitch_moments
 from .guidance import nominal_at
@@ -33,10 +35,13 @@ from .layout import (
     P_J_X,
     P_J_Y,
     P_J_Z,
+    P_K_BETA,
     P_KF_MAX,
     P_KF_MIN,
     P_KF_TAU,
     P_KF_U_MIN,
+    P_LATMPC_SUM_G,
+    P_LATMPC_SUM_GK,
     P_MPC_N,
     P_MPC_ROW_OFF,
     P_MPC_SUM_G,
@@ -110,3 +115,24 @@ def update_K_F(x, aux, d, p, c):
     c[C_PREV_MF] = M_F
     c[C_PREV_UT] = u_T
     return M_F0, E, G
+
+
+@njit
+def lateral_mpc(beta_cmd, beta, beta_dot, gamma_V, gamma_V_dot, alpha, airborne, p):
+    """Coupled lateral MPC (33)-(38): (yaw, roll) angular accelerations [rad/s^2].
+
+    With this file's axes the linearised kinematics are beta' = omega_y cos a + omega_x sin a
+    + side-force terms and gamma_V' = omega_x cos a - omega_y sin a. In stability axes
+    v1 = omega_y' cos a + omega_x' sin a, v2 = omega_x' cos a - omega_y' sin a each channel is
+    the double integrator of (25), so each first move is the first row of (37) against its
+    predicted error, and the alpha dependence of B_y, C_x (34) is a rotation of the two moves.
+    The roll channel's free response carries the sideslip feedback K_beta beta of (33). On the
+    runway the gear holds the roll: only the yaw channel acts."""
+    h = p[P_CONTROL_PERIOD]
+    g0, gk = p[P_LATMPC_SUM_G], p[P_LATMPC_SUM_GK] * h
+    v1 = g0 * (beta_cmd - beta) - gk * beta_dot
+    if not airborne:
+        return v1, 0.0
+    v2 = g0 * (0.0 - gamma_V - p[P_K_BETA] * beta) - gk * gamma_V_dot
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    return v1 * ca - v2 * sa, v1 * sa + v2 * ca
