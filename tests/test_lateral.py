@@ -47,6 +47,7 @@ def test_yaw_moment_goes_to_nose_wheel_and_rudder_by_speed(V, nose, rudder):
     packed, aux = _ground_state(V)
     d_nw, d_r, d_a, k_l, M_yc, _ = allocate(0.01, 0.0, packed.x0, aux, packed.p, False)
     assert (d_nw != 0.0) == nose and (d_r != 0.0) == rudder and d_a == 0.0
+    assert k_l == nose_wheel_share(V, packed.p)
     assert M_yc == pytest.approx(packed.p[lay.P_J_Y] * 0.01, rel=1e-6)  # nothing else acts
     assert d_nw < 0.0 if nose else True   # nose-left demand: steer the nose wheel left
     assert d_r < 0.0 if rudder else True
