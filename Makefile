@@ -1,4 +1,5 @@
-# make demo: create .venv if missing, install, run the main job. make test: the test suite.
+# make demo: create .venv if missing, install, reproduce the paper into results/.
+# make test: ruff and the test suite.
 PY ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
@@ -13,8 +14,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/rlv-takeoff run open-loop-takeoff --out results/open-loop-takeoff
-	$(BIN)/rlv-takeoff run nesc-case-2 --out results/nesc-case-2
+	$(BIN)/rlv-takeoff reproduce --out results
 
 test: $(STAMP)
 	$(BIN)/ruff check src tests

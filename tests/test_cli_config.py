@@ -2,6 +2,7 @@
 
 import json
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
@@ -96,3 +97,82 @@ def test_vehicle_file_overrides_only_what_it_names(tmp_path):
 def test_version():
     result = runner.invoke(app, ["--version"])
     assert result.exit_code == 0 and "rlv-takeoff" in result.output
+
+
+def test_show_config_is_complete_valid_toml(tmp_path):
+    import tomllib
+
+    from rlv_takeoff.config import Scenario
+    result = runner.invoke(app, ["show-config", "crosswind"])
+    assert result.exit_code == 0, result.output
+    data = tomllib.loads(result.stdout)
+    assert data["wind"]["crosswind_mps"] == 5.0 and data["guidance"]["period_s"] == 0.1
+    sc, _ = load_scenario("crosswind")
+    assert Scenario.model_validate(data) == sc            # the printed file is the scenario
+    (tmp_path / "resolved.toml").write_text(result.stdout)
+    assert load_scenario(tmp_path / "resolved.toml")[0] == sc
+    vehicle = runner.invoke(app, ["show-config", "crosswind", "--vehicle"])
+    assert tomllib.loads(vehicle.stdout)["mass"]["m_kg"] == 188769.0
+
+
+def test_set_overrides_a_key_and_is_validated(tmp_path):
+    out = tmp_path / "o"
+    result = runner.invoke(app, ["run", "nesc-case-2", "--out", str(out),
+                                 "--set", "run.t_end_s=2.0", "--set", "control.period_s=0.02"])
+    assert result.exit_code == 1, result.output            # a time-limited brick: no takeoff
+    config = json.loads((out / "config.json").read_text())["scenario"]
+    assert config["run"]["t_end_s"] == 2.0 and config["control"]["period_s"] == 0.02
+    shown = runner.invoke(app, ["show-config", "nominal", "--set", "control.pitch=mpc"])
+    assert 'pitch = "mpc"' in shown.stdout
+    for bad, key in (("run.t_end_s=-1", "run.t_end_s"), ("nope.key=1", "nope"),
+                     ("justtext", "KEY=VALUE")):
+        result = runner.invoke(app, ["show-config", "nominal", "--set", bad])
+        assert result.exit_code == 2 and key in result.stderr, bad
+        assert len(result.stderr.strip().splitlines()) == 1
+
+
+def test_a_failed_takeoff_exits_1_with_its_reason(tmp_path):
+    out = tmp_path / "strike"
+    result = runner.invoke(app, ["run", "open-loop-takeoff", "--out", str(out),
+                                 "--set", "control.elevator.y=[0.0, 0.0, -25.0]",
+                                 "--set", "control.pitch_hold.enabled=false"])
+    assert result.exit_code == 1
+    assert "tail strike" in result.output
+    assert json.loads((out / "metrics.json").read_text())["failure_reason"] == "tail strike"
+
+
+@pytest.mark.parametrize("command", ["run", "reproduce", "list", "show-config", "plot"])
+def test_every_command_has_help(command):
+    result = runner.invoke(app, [command, "--help"])
+    assert result.exit_code == 0
+    assert "Usage" in result.output and len(result.output.splitlines()) > 4
+
+
+def test_load_results_reads_back_what_run_wrote(tmp_path):
+    import pandas as pd
+
+    from rlv_takeoff import load_results, simulate, write_results
+    r = simulate("lateral-offset-1m")
+    write_results(r, tmp_path / "r")
+    back = load_results(tmp_path / "r")
+    assert isinstance(back.timeseries, pd.DataFrame)
+    assert list(back.timeseries.columns) == list(r.columns)
+    np.testing.assert_array_equal(back.timeseries.to_numpy(), r.data)   # Parquet is exact
+    assert back.metrics == json.loads(json.dumps(r.metrics))
+    assert back.events == r.events and back.nominal is not None
+    assert back.config["scenario"]["name"] == "lateral-offset-1m"
+
+
+def test_a_failed_write_leaves_no_folder(tmp_path, monkeypatch):
+    import pandas as pd
+
+    from rlv_takeoff import simulate, write_results
+    r = simulate("nesc-case-2")
+
+    def broken(*args, **kwargs):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(pd.DataFrame, "to_parquet", broken)
+    with pytest.raises(OSError):
+        write_results(r, tmp_path / "out")
+    assert list(tmp_path.iterdir()) == []

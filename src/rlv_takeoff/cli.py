@@ -1,29 +1,45 @@
-"""The ``rlv-takeoff`` command line (typer): run a scenario, list the built-in ones."""
+"""The ``rlv-takeoff`` command line (typer + rich). Every user mistake is one line on stderr
+and exit code 2; a run that fails (tail strike, excursion, divergence) is a result, not a
+crash, and ``run`` exits 1 for it."""
 
 from __future__ import annotations
 
-import sys
+import tomllib
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
+import tomli_w
 import typer
 from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
 from . import __version__
-from .config import ConfigError, builtin_names, load_scenario
-from .config.load import builtin_text
-from .results import write_results
+from .config import ConfigError, Scenario, Vehicle, builtin_names, load_scenario
+from .paper import PAPER_SCENARIOS
+from .plots import FIGURES, FigureSpec, Panel, Series, draw
+from .report import SUMMARY_KEYS, format_value, summary_rows
+from .reproduce import figures_and_report, load_folder, run_scenarios
+from .results import ResultsError, RunResults, load_results, write_results
 from .simulate import simulate
 
-app = typer.Typer(add_completion=False, no_args_is_help=True,
-                  help="Simulate the autonomous horizontal takeoff of a reusable launch vehicle.")
-err = Console(stderr=True)
-out = Console()
+app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
+                  help="Simulate, guide and control the autonomous horizontal takeoff of a "
+                       "reusable launch vehicle (6-DOF, TLC guidance, MPC/IMPC).")
+err = Console(stderr=True, highlight=False, soft_wrap=True)
+# tables stay readable when the output is a file or a pipe (rich would fold them to 80 columns)
+out = Console(highlight=False, width=None if Console().is_terminal else 160)
+
+ScenarioArg = Annotated[str, typer.Argument(
+    help="A built-in scenario name (see `rlv-takeoff list`) or a scenario TOML file.")]
+SetOption = Annotated[list[str] | None, typer.Option(
+    "--set", "-s", metavar="KEY=VALUE",
+    help="Override one scenario key, dotted as in the TOML file, e.g. --set uncertainty.lift=0.9 "
+         "or --set control.pitch=mpc; validated like the file. Repeatable.")]
 
 
 def _fail(message: str) -> None:
-    err.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True)
+    err.print(f"error: {message}")
     raise typer.Exit(2)
 
 
@@ -33,40 +49,87 @@ def _version(value: bool) -> None:
         raise typer.Exit()
 
 
+def parse_overrides(items: list[str] | None) -> list[tuple[str, Any]]:
+    """KEY=VALUE strings into (dotted key, value); the value is read as a TOML value, or taken
+    as a plain string if it is not one."""
+    pairs = []
+    for item in items or []:
+        key, sep, text = item.partition("=")
+        if not sep or not key.strip():
+            raise ConfigError(f"--set {item!r}: expected KEY=VALUE, e.g. uncertainty.lift=0.9")
+        try:
+            value = tomllib.loads(f"v = {text}")["v"]
+        except tomllib.TOMLDecodeError:
+            value = text
+        pairs.append((key.strip(), value))
+    return pairs
+
+
+def _load(scenario: str, overrides: list[str] | None) -> tuple[Scenario, Vehicle]:
+    try:
+        return load_scenario(scenario, parse_overrides(overrides))
+    except ConfigError as exc:
+        _fail(str(exc))
+
+
 @app.callback()
 def _root(
     version: Annotated[bool, typer.Option("--version", callback=_version, is_eager=True,
                                           help="Print the version and exit.")] = False,
 ) -> None:
-    """Simulate the autonomous horizontal takeoff of a reusable launch vehicle."""
+    """Simulate, guide and control the autonomous horizontal takeoff of a reusable launch
+    vehicle (6-DOF, TLC guidance, MPC/IMPC)."""
 
 
 @app.command()
 def run(
-    scenario: Annotated[str, typer.Argument(
-        help="A built-in scenario name (see `rlv-takeoff list`) or a scenario TOML file.")],
+    scenario: ScenarioArg,
     out_dir: Annotated[Path, typer.Option(
-        "--out", "-o", help="Results folder: timeseries.csv, events.json, metrics.json, "
-                            "config.json (replaced if it exists).")],
+        "--out", "-o", help="Results folder to write: timeseries.csv and .parquet, events.json, "
+                            "metrics.json, config.json, and nominal.csv for the closed loop. "
+                            "Replaced if it exists.")],
+    overrides: SetOption = None,
 ) -> None:
-    """Run one scenario and write its results folder."""
-    try:
-        sc, vehicle = load_scenario(scenario)
-    except ConfigError as exc:
-        _fail(str(exc))
+    """Run one scenario and write its results folder. Exits 1 if the takeoff fails."""
+    sc, vehicle = _load(scenario, overrides)
     result = simulate(sc, vehicle)
     write_results(result, out_dir)
     m = result.metrics
     table = Table(title=f"{sc.name}: {'success' if m['success'] else 'FAILED'}",
                   show_header=False)
-    for key in ("failure_reason", "t_liftoff_s", "V_rotation_mps", "V_liftoff_mps",
+    for key in ("failure_reason", "V_rotation_mps", "t_liftoff_s", "V_liftoff_mps",
                 "X_liftoff_m", "t_H_safe_s", "max_pitch_deg", "max_abs_Y_ground_m",
-                "fuel_used_kg"):
-        value = m[key]
-        table.add_row(key, "-" if value is None else
-                      (f"{value:.3f}" if isinstance(value, float) else str(value)))
+                "H_rms_error_m", "fuel_used_kg"):
+        if key in m:
+            table.add_row(key, format_value(m[key]))
     out.print(table)
     out.print(f"results in {out_dir}")
+    if not m["success"]:
+        raise typer.Exit(1)
+
+
+@app.command()
+def reproduce(
+    out_dir: Annotated[Path, typer.Option(
+        "--out", "-o", help="Folder for the per-scenario results, figures/fig07.png ... "
+                            "fig17.png and report.html.")] = Path("results"),
+    t_end: Annotated[float | None, typer.Option(
+        "--t-end", min=0.1, help="Cap the simulated time of every scenario [s] (a quick, "
+                                 "reduced run; the runs then end early).")] = None,
+) -> None:
+    """Reproduce the paper: run every paper scenario, draw Fig. 7-17, write report.html."""
+    columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+               TimeElapsedColumn())
+    with Progress(*columns, console=err, transient=False) as bar:
+        task = bar.add_task("simulating", total=len(PAPER_SCENARIOS))
+        runs = run_scenarios(out_dir, t_end_s=t_end,
+                             progress=lambda name: bar.update(task, advance=1,
+                                                              description=f"simulated {name}"))
+        fig_task = bar.add_task("drawing figures and the report", total=1)
+        paths, report = figures_and_report(runs, out_dir)
+        bar.update(fig_task, advance=1)
+    _summary(runs)
+    out.print(f"{len(paths)} figures in {out_dir / 'figures'}; report: {report}")
 
 
 @app.command(name="list")
@@ -79,12 +142,70 @@ def list_scenarios() -> None:
     out.print(table)
 
 
-@app.command(name="show-scenario", hidden=True)
-def show_scenario(name: str) -> None:
-    """Print a built-in scenario file."""
-    if name not in builtin_names():
-        _fail(f"unknown scenario '{name}'")
-    sys.stdout.write(builtin_text(name))
+@app.command(name="show-config")
+def show_config(
+    scenario: ScenarioArg,
+    overrides: SetOption = None,
+    vehicle: Annotated[bool, typer.Option(
+        "--vehicle", help="Print the resolved vehicle instead of the scenario.")] = False,
+) -> None:
+    """Print the effective, fully resolved configuration as TOML (every default filled in)."""
+    sc, veh = _load(scenario, overrides)
+    data = (veh if vehicle else sc).model_dump(mode="json", exclude_none=True)
+    typer.echo(tomli_w.dumps(data), nl=False)
+
+
+@app.command()
+def plot(
+    folder: Annotated[Path, typer.Argument(
+        help="A results folder: the output of `reproduce` (redraws Fig. 7-17 and the report) "
+             "or of `run` (draws overview.png). Nothing is simulated.")],
+) -> None:
+    """Redraw figures from saved results, without simulating."""
+    try:
+        if (folder / "metrics.json").is_file():
+            run_ = load_results(folder)
+            fig = draw(_overview(run_), {"run": run_})
+            fig.savefig(folder / "overview.png", dpi=100)
+            out.print(f"drew {folder / 'overview.png'}")
+            return
+        runs = load_folder(folder)
+    except ResultsError as exc:
+        _fail(str(exc))
+    missing = sorted({s.scenario for f in FIGURES.values() for p in f.panels for s in p.series}
+                     - set(runs))
+    if not folder.is_dir() or missing:
+        _fail(f"{folder}: not a results folder of `run` or `reproduce`"
+              + (f" (missing {', '.join(missing)})" if folder.is_dir() else ""))
+    paths, report = figures_and_report(runs, folder)
+    out.print(f"redrew {len(paths)} figures in {folder / 'figures'}; report: {report}")
+
+
+def _overview(run_: RunResults) -> FigureSpec:
+    def s(column: str, label: str) -> Series:
+        return Series("run", column, label)
+
+    name = run_.config["scenario"]["name"]
+    return FigureSpec(0, f"{name}: overview", (
+        Panel("H [m]", (s("H_m", "H"),)), Panel("V [m/s]", (s("V_mps", "V"),)),
+        Panel("angles [deg]", (s("alpha_deg", "alpha"), s("pitch_deg", "pitch"),
+                               s("theta_deg", "theta"))),
+        Panel("Y [m]", (s("Y_m", "Y"),)),
+        Panel("deflection [deg]", (s("delta_e_deg", "elevator"), s("delta_r_deg", "rudder"),
+                                   s("delta_a_deg", "aileron"),
+                                   s("delta_nw_deg", "nose wheel"))),
+        Panel("gear load [kN]", (s("P_n_N", "P_n"), s("P_ml_N", "P_ml"),
+                                 s("P_mr_N", "P_mr")))))
+
+
+def _summary(runs: dict[str, RunResults]) -> None:
+    table = Table(title="metrics")
+    table.add_column("scenario", no_wrap=True)
+    for _, label in SUMMARY_KEYS:
+        table.add_column(label, justify="right")
+    for row in summary_rows(runs):
+        table.add_row(*row)
+    out.print(table)
 
 
 def main() -> None:

@@ -1,28 +1,70 @@
-"""Results folders: timeseries.csv, events.json, metrics.json, config.json, written into a
-temporary folder and moved into place, so a failed run never leaves a half-written folder."""
+"""Results folders: timeseries.csv and .parquet, events.json, metrics.json, config.json and, for
+the closed loop, nominal.csv. A folder is written into a temporary sibling and moved into place,
+so a failed run never leaves a half-written folder; ``load_results`` reads one back."""
 
 from __future__ import annotations
 
 import json
+import math
 import shutil
 import tempfile
+from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
+import pandas as pd
+
+from .core import layout as lay
 
 if TYPE_CHECKING:
+    from .nominal import Nominal
     from .simulate import Result
 
+# output name and scale of each nominal column
+NOMINAL_COLUMNS = {"V": ("V_mps", 1.0), "theta": ("theta_deg", 180 / math.pi),
+                   "H": ("H_m", 1.0), "H_dot": ("H_dot_mps", 1.0),
+                   "alpha": ("alpha_deg", 180 / math.pi), "pitch": ("pitch_deg", 180 / math.pi),
+                   "delta_e": ("delta_e_deg", 180 / math.pi), "throttle": ("throttle", 1.0),
+                   "m": ("mass_kg", 1.0)}
 
-def write_results(result: Result, out: Path) -> Path:
+
+class ResultsError(ValueError):
+    """A folder that is not a readable results folder; the message is one line."""
+
+
+@dataclass(frozen=True)
+class RunResults:
+    """A results folder read back: the time series, events, metrics, configuration, and the
+    nominal trajectory of a closed-loop run (else None)."""
+
+    timeseries: pd.DataFrame
+    events: list[dict[str, Any]]
+    metrics: dict[str, Any]
+    config: dict[str, Any]
+    nominal: pd.DataFrame | None
+
+
+def nominal_frame(nominal: Nominal) -> pd.DataFrame:
+    """The nominal trajectory as a table with units in the column names."""
+    data = {"t_s": nominal.t}
+    for name in lay.NOMINAL_NAMES:
+        column, scale = NOMINAL_COLUMNS[name]
+        data[column] = nominal.column(name) * scale
+    return pd.DataFrame(data)
+
+
+def write_results(result: Result, out: Path | str) -> Path:
     """Write ``result`` to the folder ``out`` (replaced if it exists)."""
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
     try:
-        np.savetxt(tmp / "timeseries.csv", result.data, delimiter=",", fmt="%.10g",
-                   header=",".join(result.columns), comments="")
+        frame = pd.DataFrame(result.data, columns=list(result.columns))
+        frame.to_csv(tmp / "timeseries.csv", index=False, float_format="%.10g")
+        frame.to_parquet(tmp / "timeseries.parquet", index=False)
+        if result.nominal is not None:
+            nominal_frame(result.nominal).to_csv(tmp / "nominal.csv", index=False,
+                                                 float_format="%.10g")
         (tmp / "events.json").write_text(json.dumps(result.events, indent=2) + "\n")
         (tmp / "metrics.json").write_text(json.dumps(result.metrics, indent=2) + "\n")
         config = {"scenario": result.scenario.model_dump(mode="json"),
@@ -37,9 +79,20 @@ def write_results(result: Result, out: Path) -> Path:
     return out
 
 
-def read_timeseries(folder: Path) -> tuple[tuple[str, ...], np.ndarray]:
-    """(column names, data) of a results folder's timeseries.csv."""
-    path = Path(folder) / "timeseries.csv"
-    with path.open() as fh:
-        columns = tuple(fh.readline().strip().split(","))
-    return columns, np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+def load_results(folder: Path | str) -> RunResults:
+    """Read a results folder written by ``write_results`` (``rlv-takeoff run``)."""
+    folder = Path(folder)
+    needed = ("timeseries.parquet", "events.json", "metrics.json", "config.json")
+    missing = [n for n in needed if not (folder / n).is_file()]
+    if missing:
+        raise ResultsError(f"{folder}: not a results folder (missing {', '.join(missing)})")
+    try:
+        nominal = (pd.read_csv(folder / "nominal.csv") if (folder / "nominal.csv").is_file()
+                   else None)
+        return RunResults(timeseries=pd.read_parquet(folder / "timeseries.parquet"),
+                          events=json.loads((folder / "events.json").read_text()),
+                          metrics=json.loads((folder / "metrics.json").read_text()),
+                          config=json.loads((folder / "config.json").read_text()),
+                          nominal=nominal)
+    except (OSError, ValueError) as exc:
+        raise ResultsError(f"{folder}: cannot read the results: {exc}") from None

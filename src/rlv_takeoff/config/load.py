@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import difflib
 import tomllib
+from collections.abc import Sequence
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -43,6 +44,10 @@ def _describe(err: Any, origin: str, more: int) -> str:
     if err["type"] in ("value_error", "assertion_error") and isinstance(err.get("input"), dict):
         return f"{origin}: {key}: {msg}{extra}"
     return f"{origin}: {key} = {err.get('input')!r}: {msg}{extra}"
+
+
+def _nest(keys: list[str], value: Any) -> dict[str, Any]:
+    return {keys[0]: value if len(keys) == 1 else _nest(keys[1:], value)}
 
 
 def _merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
@@ -93,10 +98,17 @@ def builtin_text(name: str) -> str:
     return resources.files("rlv_takeoff.scenarios").joinpath(f"{name}.toml").read_text()
 
 
-def load_scenario(source: str | Path) -> tuple[Scenario, Vehicle]:
-    """A scenario and its vehicle from a built-in name or a TOML path."""
+def load_scenario(source: str | Path,
+                  overrides: Sequence[tuple[str, Any]] = ()) -> tuple[Scenario, Vehicle]:
+    """A scenario and its vehicle from a built-in name or a TOML path, with dotted-key
+    ``overrides`` (as ``--set``) laid over the file before it is validated."""
     text, origin, base_dir = _scenario_source(str(source))
-    scenario = _validate(Scenario, _read_toml(text, origin), origin)
+    data = _read_toml(text, origin)
+    for key, value in overrides:
+        data = _merge(data, _nest(key.split("."), value))
+    if overrides:
+        origin += " with " + " ".join(f"--set {k}={v!r}" for k, v in overrides)
+    scenario = _validate(Scenario, data, origin)
     vehicle = load_vehicle(scenario.vehicle, base_dir)
     try:
         initial_phase(scenario, vehicle)

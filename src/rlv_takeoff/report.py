@@ -1,0 +1,89 @@
+"""report.html: one self-contained page (figures embedded) that sets each of the paper's
+results next to ours, with the metrics of every scenario, the parameters and the deviations."""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+from pathlib import Path
+
+from . import __version__
+from .config.load import default_vehicle_text
+from .paper import CLAIMS, DEVIATIONS, finding
+from .plots import FIGURES
+from .results import RunResults
+
+SUMMARY_KEYS = (("success", "success"), ("t_liftoff_s", "t_LOF [s]"),
+                ("V_liftoff_mps", "V_LOF [m/s]"), ("X_liftoff_m", "X_LOF [m]"),
+                ("t_H_safe_s", "t 500 m [s]"), ("H_rms_error_m", "H err rms [m]"),
+                ("V_rms_error_mps", "V err rms [m/s]"),
+                ("max_abs_alpha_correction_deg", "max |d alpha| [deg]"),
+                ("max_abs_delta_e_deg", "max |delta_e| [deg]"),
+                ("max_abs_Y_ground_m", "max |Y| ground [m]"), ("max_abs_beta_deg",
+                                                              "max |beta| [deg]"))
+
+_CSS = """body{font-family:system-ui,sans-serif;max-width:1000px;margin:2em auto;color:#222}
+table{border-collapse:collapse;font-size:0.85em}td,th{border:1px solid #ccc;padding:3px 6px}
+th{background:#f0f0f0}img{max-width:100%}.claim{color:#555}.ours{background:#f6f9ff;
+padding:0.4em 0.8em;border-left:3px solid #48c}pre{background:#f7f7f7;padding:0.8em;
+font-size:0.8em;overflow-x:auto}"""
+
+
+def format_value(value: object) -> str:
+    if value is None:
+        return "-"
+    if isinstance(value, bool):
+        return "yes" if value else "NO"
+    if isinstance(value, float):
+        if abs(value) < 1e-9:  # rounding noise of a symmetric run
+            return "0"
+        return f"{value:.3g}" if abs(value) < 100 else f"{value:.1f}"
+    return str(value)
+
+
+def summary_rows(runs: dict[str, RunResults]) -> list[list[str]]:
+    """One row per scenario: its name, then SUMMARY_KEYS."""
+    return [[name] + [format_value(run.metrics.get(k)) for k, _ in SUMMARY_KEYS]
+            for name, run in runs.items()]
+
+
+def write_report(runs: dict[str, RunResults], figures: dict[int, Path], out: Path) -> Path:
+    """Write report.html into ``out`` from the runs and their drawn figures."""
+    parts = [f"<!doctype html><html><head><meta charset='utf-8'><title>rlv-takeoff: the paper "
+             f"reproduced</title><style>{_CSS}</style></head><body>",
+             "<h1>rlv-takeoff: the paper's results reproduced</h1>",
+             f"<p>Made by <code>rlv-takeoff reproduce</code> (version {__version__}). Source: "
+             "<i>Control Design for the Autonomous Horizontal Takeoff Phase of the Reusable "
+             "Launch Vehicles</i> (TLC guidance, MPC/IMPC attitude control). Each figure shows "
+             "what the paper claims and what our runs show; the numbers are measured from the "
+             "results folders beside this file.</p>", "<h2>Scenarios</h2>", _table(runs)]
+    for number, spec in FIGURES.items():
+        png = base64.b64encode(figures[number].read_bytes()).decode()
+        parts += [f"<h2>Fig. {number}: {html.escape(spec.title)}</h2>",
+                  f"<p class='claim'><b>Paper:</b> {html.escape(CLAIMS[number])}</p>",
+                  f"<p class='ours'><b>Ours:</b> {html.escape(finding(number, runs))}</p>",
+                  f"<img alt='Fig. {number}' src='data:image/png;base64,{png}'>"]
+    parts += ["<h2>Deviations from the paper</h2><ul>"]
+    parts += [f"<li>{html.escape(d)}</li>" for d in DEVIATIONS]
+    parts += ["</ul>", "<h2>Vehicle (default), with sources</h2>",
+              f"<pre>{html.escape(default_vehicle_text())}</pre>",
+              "<h2>Guidance and control settings (nominal scenario)</h2>",
+              f"<pre>{html.escape(_controller_settings(runs))}</pre>", "</body></html>"]
+    path = out / "report.html"
+    path.write_text("\n".join(parts))
+    return path
+
+
+def _table(runs: dict[str, RunResults]) -> str:
+    head = "".join(f"<th>{html.escape(label)}</th>" for _, label in SUMMARY_KEYS)
+    rows = "".join("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>"
+                   for row in summary_rows(runs))
+    return f"<table><tr><th>scenario</th>{head}</tr>{rows}</table>"
+
+
+def _controller_settings(runs: dict[str, RunResults]) -> str:
+    run = runs.get("nominal") or next(iter(runs.values()))
+    sc = run.config["scenario"]
+    keys = ("control", "nominal", "guidance", "mpc", "lateral", "ground_effect", "run")
+    return json.dumps({k: sc[k] for k in keys}, indent=2)
