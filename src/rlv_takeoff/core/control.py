@@ -11,8 +11,8 @@ from .guidance import (
     lateral_pid_step,
     nominal_at,
     nominal_time,
+    tlc_commands,
     tlc_step,
-    update_references,
 )
 from .layout import (
     A_ALPHA,
@@ -26,7 +26,6 @@ from .layout import (
     A_THETA_DOT,
     A_V,
     A_YAW,
-    C_ALPHA_CMD,
     C_BETA_CMD,
     C_K_F,
     C_K_L,
@@ -35,7 +34,6 @@ from .layout import (
     C_MYC,
     C_PREV_OK,
     C_T_ROT,
-    C_THR_CMD,
     D_PHASE,
     MODE_NOMINAL,
     MODE_OPEN_LOOP,
@@ -136,10 +134,7 @@ def controller(t, tick, liftoff_now, x, aux, d, p, tab, c, u):
         n_guid = max(1, int(p[P_GUID_PERIOD] / p[P_CONTROL_PERIOD] + 0.5))
         if tick % n_guid == 0 or liftoff_now:
             tlc_step(t, x, aux[A_V], d, p, tab, c)
-        else:
-            update_references(t, d, p, tab, c)
-        alpha_cmd = c[C_ALPHA_CMD]
-        u[U_THR] = c[C_THR_CMD]
+        alpha_cmd, u[U_THR] = tlc_commands(t, d, p, tab, c)
         _, tau_att = nominal_time(t, c, p, airborne)
     u[U_ALPHA_CMD] = alpha_cmd
     if liftoff_now:  # off the control grid: no K_F sample across it

@@ -14,18 +14,18 @@ import numpy as np
 from .._jit import njit
 from .design_model import point_mass
 from .layout import (
-    C_ALPHA_CMD,
     C_ALPHA_REF,
     C_ANCHORED,
     C_BETA_CMD,
     C_COND_B,
+    C_D_ALPHA,
+    C_D_THR,
     C_H_REF,
     C_HDOT_REF,
     C_INT_DV,
     C_INT_DY,
     C_LAT_ON,
     C_TAU_SHIFT,
-    C_THR_CMD,
     C_TLC_VIOLATION,
     C_V_REF,
     C_WN_H,
@@ -144,12 +144,24 @@ def update_references(t, d, p, tab, c):
 
 
 @njit
+def tlc_commands(t, d, p, tab, c):
+    """(alpha_cmd, throttle_cmd) every control period: the nominal at the current time plus
+    the corrections of the last guidance update, saturated. The nominal part follows the
+    rotation ramp smoothly instead of in 0.1 s stairs."""
+    tau = update_references(t, d, p, tab, c)
+    thr = nominal_at(tab, p, NOM_THR, tau) + c[C_D_THR]
+    alpha = c[C_ALPHA_REF] + c[C_D_ALPHA]
+    return (min(p[P_ALPHA_MAX], max(p[P_ALPHA_MIN], alpha)),
+            min(p[P_THR_MAX], max(p[P_THR_MIN], thr)))
+
+
+@njit
 def tlc_step(t, x, aux_V, d, p, tab, c):
-    """One guidance update (every guid_period, and at lift-off): alpha_cmd and throttle_cmd
-    into the controller memory ``c``."""
+    """One guidance update (every guid_period, and at lift-off): the corrections d_alpha and
+    d_throttle of (13) into the controller memory ``c``."""
     airborne = d[D_PHASE] == PHASE_AIRBORNE
     tau = update_references(t, d, p, tab, c)
-    V_ref, H_ref, Hd_ref, a_ref = c[C_V_REF], c[C_H_REF], c[C_HDOT_REF], c[C_ALPHA_REF]
+    V_ref, H_ref, Hd_ref = c[C_V_REF], c[C_H_REF], c[C_HDOT_REF]
     thr_ref = nominal_at(tab, p, NOM_THR, tau)
     wn_V = schedule(tab, p[P_WNV_OFF], p[P_WNV_N], aux_V)
     wn_H = schedule(tab, p[P_WNH_OFF], p[P_WNH_N], aux_V)
@@ -171,8 +183,7 @@ def tlc_step(t, x, aux_V, d, p, tab, c):
               or (x[X_THR] >= p[P_THR_MAX] - 1e-9 and e[1] < 0.0))
     if not pinned:
         c[C_INT_DV] += e[1] * p[P_GUID_PERIOD]
-    c[C_THR_CMD] = min(p[P_THR_MAX], max(p[P_THR_MIN], thr_cmd))
-    c[C_ALPHA_CMD] = min(p[P_ALPHA_MAX], max(p[P_ALPHA_MIN], a_ref + d_alpha))
+    c[C_D_ALPHA], c[C_D_THR] = d_alpha, d_thr
     c[C_WN_V], c[C_WN_H], c[C_COND_B] = wn_V, wn_H, cond
 
 

@@ -137,7 +137,7 @@ CTRL_NAMES = (
     "hold_engaged", "hold_integral",
     # guidance: integral of the speed error, nominal time shift, references, TLC design values
     "int_dV", "tau_shift", "anchored", "t_guid", "V_ref", "H_ref", "H_dot_ref", "alpha_ref",
-    "alpha_cmd", "thr_cmd", "omega_n_V", "omega_n_H", "cond_B", "tlc_violation",
+    "d_alpha", "d_thr", "omega_n_V", "omega_n_H", "cond_B", "tlc_violation",
     # pitch control: IMPC estimate and the previous step's modelled moments
     "K_F", "prev_ok", "prev_omega_z", "prev_MF", "prev_uT", "prev_phase", "t_rotation",
     # lateral: guidance integral and switch, command, moments demanded, allocation factor
@@ -145,7 +145,7 @@ CTRL_NAMES = (
 )
 (C_HOLD_ENGAGED, C_HOLD_INTEGRAL,
  C_INT_DV, C_TAU_SHIFT, C_ANCHORED, C_T_GUID, C_V_REF, C_H_REF, C_HDOT_REF, C_ALPHA_REF,
- C_ALPHA_CMD, C_THR_CMD, C_WN_V, C_WN_H, C_COND_B, C_TLC_VIOLATION,
+ C_D_ALPHA, C_D_THR, C_WN_V, C_WN_H, C_COND_B, C_TLC_VIOLATION,
  C_K_F, C_PREV_OK, C_PREV_WZ, C_PREV_MF, C_PREV_UT, C_PREV_PHASE, C_T_ROT,
  C_INT_DY, C_LAT_ON, C_BETA_CMD, C_MYC, C_MXC, C_K_L,
  ) = range(len(CTRL_NAMES))
