@@ -84,3 +84,19 @@ def test_K_F_is_not_estimated_on_three_wheels():
     r, _ = _k_f_errors(0.15)
     three = r.column("phase") == 3
     assert np.all(r.column("K_F_hat")[three] == 1.0)
+
+
+def test_preview_table_equals_the_sum_over_the_horizon():
+    """The tabulated preview term equals g . (alpha(tau + (k+1) h) - alpha(tau)) computed
+    directly, on the grid and between its samples."""
+    from rlv_takeoff.design import mpc_preview
+    rng = np.random.default_rng(1)
+    n, h = 20, 0.01
+    g = mpc_first_row(n, h, 100.0)
+    alpha = np.cumsum(rng.normal(size=500)) * 1e-3
+    table = mpc_preview(alpha, g)
+    t_grid = h * np.arange(alpha.size)
+    for tau in (0.0, 0.5, 1.234, 4.8, 4.995):
+        direct = sum(g[k] * (np.interp(tau + (k + 1) * h, t_grid, alpha)
+                             - np.interp(tau, t_grid, alpha)) for k in range(n))
+        assert np.interp(tau, t_grid, table) == pytest.approx(direct, abs=1e-15)

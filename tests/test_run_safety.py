@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from helpers import scenario
+from rlv_takeoff import load_scenario as rt_load
 from rlv_takeoff import simulate
 
 
@@ -58,3 +59,18 @@ def test_core_runs_with_numba_disabled():
                          capture_output=True, text=True, check=True)
     jitted = simulate("nesc-case-2").column("omega_x_deg_s")[100]
     assert float(out.stdout) == pytest.approx(jitted, rel=1e-12)
+
+
+def test_log_rate_thins_the_record_but_not_the_run():
+    base, _ = rt_load("nominal")
+    full = simulate(base)
+    sparse = simulate(scenario(base, run={"log_every_steps": 10}))
+    off = simulate(scenario(base, run={"log_every_steps": 0}))
+    assert sparse.data.shape[0] < full.data.shape[0] / 9
+    assert off.data.shape[0] <= 2 + len(off.events)   # first row, events, last row
+    for r in (sparse, off):   # the same flight, whatever is recorded
+        assert r.metrics["t_H_safe_s"] == full.metrics["t_H_safe_s"]
+        np.testing.assert_array_equal(r.data[-1], full.data[-1])
+    common = np.isin(full.column("t_s"), sparse.column("t_s"))
+    np.testing.assert_array_equal(full.column("H_m")[common][:50],
+                                  sparse.column("H_m")[:50])

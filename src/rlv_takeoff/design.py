@@ -34,3 +34,12 @@ def mpc_gain(n: int, h: float, Q: float) -> np.ndarray:
 def mpc_first_row(n: int, h: float, Q: float) -> np.ndarray:
     """The first row of (28), the only one the controller applies (29)."""
     return mpc_gain(n, h, Q)[0]
+
+
+def mpc_preview(alpha_nominal: np.ndarray, g: np.ndarray) -> np.ndarray:
+    """The reference-preview part of the first move on the nominal's grid (its step being the
+    control period): P[i] = sum_k g[k] (alpha[i + k + 1] - alpha[i]), alpha held at its end."""
+    n = g.size
+    padded = np.concatenate([alpha_nominal, np.full(n, alpha_nominal[-1])])
+    windows = np.lib.stride_tricks.sliding_window_view(padded[1:], n)[: alpha_nominal.size]
+    return windows @ g - alpha_nominal * g.sum()

@@ -43,6 +43,7 @@ def design_scenario(scenario: Scenario) -> Scenario:
     data["ground_effect"] = {"delta": 0.0}
     data["forces"] = {}
     data["run"]["stop_at_H_m"] = 1.5 * scenario.run.stop_at_H_m
+    data["run"]["log_every_steps"] = 1  # the nominal table is resampled from every step
     data["run"]["t_end_s"] = max(scenario.run.t_end_s, 400.0)
     data["control"]["mode"] = "closed-loop"
     data["control"]["attitude"] = "ideal"

@@ -284,6 +284,7 @@ class Run(Strict):
     t_end_s: Annotated[float, Field(gt=0.0, le=3600.0)] = 200.0
     dt_s: Annotated[float, Field(gt=0.0, le=0.1)] = 0.01
     stop_at_H_m: Pos = 500.0
+    log_every_steps: Annotated[int, Field(ge=0, le=100000)] = 1
 
     @model_validator(mode="after")
     def _enough_steps(self) -> Run:

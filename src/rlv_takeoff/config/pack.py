@@ -11,7 +11,7 @@ import numpy as np
 
 from ..core import layout as lay
 from ..core.frames import quat_from_euler
-from ..design import mpc_first_row, second_order
+from ..design import mpc_first_row, mpc_preview, second_order
 from .errors import ConfigError
 from .models import Scenario, Vehicle
 
@@ -66,7 +66,7 @@ def _params(s: Scenario, v: Vehicle, tables: dict[str, float], mode: float,
         "on_gravity": float(s.forces.gravity), "on_aero": float(s.forces.aero),
         "on_thrust": float(s.forces.thrust), "on_gear": float(s.forces.gear),
         "dt": s.run.dt_s, "t_end": s.run.t_end_s, "H_stop": s.run.stop_at_H_m,
-        "control_period": s.control.period_s,
+        "control_period": s.control.period_s, "log_every": float(s.run.log_every_steps),
         "elev_by_speed": float(s.control.elevator.by == "V_mps"),
         "hold_on": float(hold.enabled), "hold_target": hold.target_deg * RAD,
         "hold_engage": hold.engage_deg * RAD, "hold_kp": hold.kp,
@@ -129,11 +129,13 @@ def _tables(s: Scenario, nominal: Nominal | None) -> tuple[np.ndarray, dict[str,
         put(key, np.concatenate([ch.V_mps, wn]), len(ch.V_mps))
     for key, Q in (("mpc", s.mpc.Q), ("latmpc", s.lateral.Q)):
         g = mpc_first_row(s.mpc.horizon_steps, s.control.period_s, Q)
-        put(f"{key}_row", g, -1)
         offsets[f"{key}_sum_g"] = float(g.sum())
         offsets[f"{key}_sum_gk"] = float(g @ np.arange(1, g.size + 1))
+        if key == "mpc":
+            g_pitch = g
     table = nominal.table if nominal is not None else np.zeros((lay.N_NOM, 2))
     put("nom", table, table.shape[1])
+    put("mpc_preview", mpc_preview(table[lay.NOM_ALPHA], g_pitch), -1)
     return np.concatenate(parts), offsets
 
 

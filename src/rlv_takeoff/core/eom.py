@@ -156,9 +156,26 @@ def ideal_attitude(x, u, d, p, ax, ay, az, gx, gz):
 
 
 @njit
-def derivatives(x, u, d, p, xdot, aux):
-    """Fill ``xdot`` = dx/dt and ``aux`` (air data, forces, support loads) at state ``x``,
-    commands ``u`` and discrete state ``d`` (phase, gear, wind)."""
+def actuator_derivatives(x, u, p, xdot):
+    """The actuator and engine rows of dx/dt: the only ones the commands enter directly."""
+    xdot[X_DE] = actuator_rate(x[X_DE], u[U_DE], -p[P_DE_MAX], p[P_DE_MAX], p[P_DE_RATE],
+                               p[P_DE_TAU])
+    xdot[X_DR] = actuator_rate(x[X_DR], u[U_DR], -p[P_DR_MAX], p[P_DR_MAX], p[P_DR_RATE],
+                               p[P_DR_TAU])
+    xdot[X_DA] = actuator_rate(x[X_DA], u[U_DA], -p[P_DA_MAX], p[P_DA_MAX], p[P_DA_RATE],
+                               p[P_DA_TAU])
+    xdot[X_DNW] = actuator_rate(x[X_DNW], u[U_DNW], -p[P_DNW_MAX], p[P_DNW_MAX],
+                                p[P_DNW_RATE], p[P_DNW_TAU])
+    xdot[X_THR] = actuator_rate(x[X_THR], u[U_THR], 0.0, 1.0, p[P_THR_RATE], p[P_THR_TAU])
+    if p[P_IDEAL] > 0.5:  # ideal attitude: the elevator is set by the control law
+        xdot[X_DE] = 0.0
+
+
+@njit
+def derivatives(x, u, d, p, xdot, aux, full=True):
+    """Fill ``xdot`` = dx/dt at state ``x``, commands ``u`` and discrete state ``d`` (phase,
+    gear, wind); with ``full`` also ``aux`` (air data, angles, forces, support loads, rates)
+    for events, control and the log. RK4's inner stages skip it."""
     phase = d[D_PHASE]
     ideal = p[P_IDEAL] > 0.5
     vx, vy, vz = x[X_VX], x[X_VY], x[X_VZ]
@@ -167,15 +184,20 @@ def derivatives(x, u, d, p, xdot, aux):
         C = ideal_attitude(x, u, d, p, vx - gx, vy - gy, vz - gz, vx, vz)
     else:
         C = dcm_bg(x[X_Q0], x[X_Q1], x[X_Q2], x[X_Q3])
-    psi, pitch, roll = euler_from_dcm(C)
+    # attitude trigonometry straight from C_bg (rows: x_b = (c.p c.psi, s.p, -c.p s.psi), ...)
+    s_pitch = C[1]
+    c_pitch = math.sqrt(max(0.0, 1.0 - s_pitch * s_pitch))
+    c_psi, s_psi, c_roll, s_roll = 1.0, 0.0, 1.0, 0.0
+    if c_pitch > 0.0:
+        c_psi, s_psi = C[0] / c_pitch, -C[2] / c_pitch
+        c_roll, s_roll = C[4] / c_pitch, -C[7] / c_pitch
     wx, wy, wz = x[X_WX], x[X_WY], x[X_WZ]
     m, H = x[X_M], x[X_H]
     Jx, Jy, Jz = p[P_J_X], p[P_J_Y], p[P_J_Z]
 
     # air data: air-relative velocity in body axes
-    V_a, alpha, beta = aero_angles(*to_body(C, vx - gx, vy - gy, vz - gz))
-    if V_a <= 0.0:  # no airflow: report the angles of the body against the ground heading
-        _, alpha, beta = aero_angles(*to_body(C, math.cos(psi), 0.0, -math.sin(psi)))
+    ua, va, wa = to_body(C, vx - gx, vy - gy, vz - gz)
+    V_a, alpha, beta = aero_angles(ua, va, wa)
     rho, _ = isa(p[P_RWY_ELEV] + H)
     k_ge = ground_effect(p, H)
     L, D, Z, Mx, My, Mz = forces_moments(
@@ -196,13 +218,13 @@ def derivatives(x, u, d, p, xdot, aux):
 
     # landing gear: constraint forces of the phase
     ub, vb, wb = to_body(C, vx, vy, vz)
-    pitch_rate = wy * math.sin(roll) + wz * math.cos(roll)
+    pitch_rate = wy * s_roll + wz * c_roll
     P_n, P_ml, P_mr, F_long, F_side, Mgx, Mgy, Mgz = gear_loads(
-        p, phase, ub, vb, wb, wx, wy, wz, x[X_DNW], pitch, pitch_rate, Fy, Mx_o, My_o, Mz_o)
-    cpsi, spsi = math.cos(psi), math.sin(psi)
-    Fx += F_long * cpsi + F_side * spsi
+        p, phase, ub, vb, wb, wx, wy, wz, x[X_DNW], s_pitch, c_pitch, pitch_rate, Fy, Mx_o,
+        My_o, Mz_o)
+    Fx += F_long * c_psi + F_side * s_psi
     Fy += P_n + P_ml + P_mr
-    Fz += -F_long * spsi + F_side * cpsi
+    Fz += -F_long * s_psi + F_side * c_psi
 
     xdot[X_X], xdot[X_H], xdot[X_Y] = vx, vy, vz
     xdot[X_VX], xdot[X_VY], xdot[X_VZ] = Fx / m, Fy / m, Fz / m
@@ -219,18 +241,13 @@ def derivatives(x, u, d, p, xdot, aux):
         xdot[X_WX], xdot[X_WY], xdot[X_WZ] = 0.0, 0.0, 0.0
         xdot[X_Q0], xdot[X_Q1], xdot[X_Q2], xdot[X_Q3] = 0.0, 0.0, 0.0, 0.0
     xdot[X_M] = mdot
-    xdot[X_DE] = actuator_rate(x[X_DE], u[U_DE], -p[P_DE_MAX], p[P_DE_MAX], p[P_DE_RATE],
-                               p[P_DE_TAU])
-    xdot[X_DR] = actuator_rate(x[X_DR], u[U_DR], -p[P_DR_MAX], p[P_DR_MAX], p[P_DR_RATE],
-                               p[P_DR_TAU])
-    xdot[X_DA] = actuator_rate(x[X_DA], u[U_DA], -p[P_DA_MAX], p[P_DA_MAX], p[P_DA_RATE],
-                               p[P_DA_TAU])
-    xdot[X_DNW] = actuator_rate(x[X_DNW], u[U_DNW], -p[P_DNW_MAX], p[P_DNW_MAX],
-                                p[P_DNW_RATE], p[P_DNW_TAU])
-    xdot[X_THR] = actuator_rate(x[X_THR], u[U_THR], 0.0, 1.0, p[P_THR_RATE], p[P_THR_TAU])
-    if ideal:
-        xdot[X_DE] = 0.0
+    actuator_derivatives(x, u, p, xdot)
+    if not full:
+        return
 
+    psi, pitch, roll = euler_from_dcm(C)
+    if V_a <= 0.0:  # no airflow: report the angles of the body against the ground heading
+        _, alpha, beta = aero_angles(*to_body(C, c_psi, 0.0, -s_psi))
     V, theta, psi_V = path_angles(vx, vy, vz, psi)
     aux[A_V], aux[A_THETA], aux[A_PSI_V] = V, theta, psi_V
     aux[A_ALPHA], aux[A_BETA], aux[A_V_AIR] = alpha, beta, V_a
@@ -245,7 +262,6 @@ def derivatives(x, u, d, p, xdot, aux):
     aux[A_RHO] = rho
     # sideslip and its rate against the air (steady wind) and against the ground
     ax, ay, az = to_body(C, xdot[X_VX], xdot[X_VY], xdot[X_VZ])
-    ua, va, wa = to_body(C, vx - gx, vy - gy, vz - gz)
     _, aux[A_BETA_DOT] = sideslip_and_rate(ua, va, wa, ax, ay, az, wx, wy, wz)
     aux[A_BETA_G], aux[A_BETA_G_DOT] = sideslip_and_rate(ub, vb, wb, ax, ay, az, wx, wy, wz)
     aux[A_THETA_DOT] = 0.0

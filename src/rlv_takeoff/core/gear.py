@@ -79,7 +79,7 @@ def yaw_moment_at_loads(p, P_n, P_ml, P_mr, ub, vb, wb, wx, wy, wz):
 
 
 @njit
-def gear_loads(p, phase, ub, vb, wb, wx, wy, wz, steer, pitch, pitch_rate,
+def gear_loads(p, phase, ub, vb, wb, wx, wy, wz, steer, s_pitch, c_pitch, pitch_rate,
                Fy_other, Mx_other, My_other, Mz_other):
     """Support forces and the resulting gear force (ground-plane axes) and body moment.
 
@@ -93,12 +93,12 @@ def gear_loads(p, phase, ub, vb, wb, wx, wy, wz, steer, pitch, pitch_rate,
     (fr_n, s_n, mx_n, my_n, mz_n, fr_l, s_l, mx_l, my_l, mz_l,
      fr_r, s_r, mx_r, my_r, mz_r) = _wheel_sets(p, ub, vb, wb, wx, wy, wz, steer)
     # wings level: gamma'' = omega_x' - tan(pitch) omega_y' - sec^2(pitch) pitch' omega_y = 0
-    t = math.tan(pitch)
+    t = s_pitch / c_pitch
     Jx, Jy = p[P_J_X], p[P_J_Y]
     c_n = mx_n / Jx - t * my_n / Jy
     c_l = mx_l / Jx - t * my_l / Jy
     c_r = mx_r / Jx - t * my_r / Jy
-    rhs_c = -(Mx_other / Jx - t * My_other / Jy - pitch_rate * wy / (math.cos(pitch) ** 2))
+    rhs_c = -(Mx_other / Jx - t * My_other / Jy - pitch_rate * wy / (c_pitch * c_pitch))
     rhs_a = -Fy_other
     if phase == PHASE_THREE_WHEEL:
         rhs_b = -Mz_other  # omega_z' = 0

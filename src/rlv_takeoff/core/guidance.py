@@ -71,14 +71,21 @@ COND_LIMIT = 1e8  # beyond this B_a is taken as singular: a violation, and no he
 
 
 @njit
+def grid_at(tab, off, n, dt, tau):
+    """Value at tau of the series tab[off:off+n] sampled every dt from 0, linear between
+    samples and held beyond the ends."""
+    k = int(n)
+    s = min(max(tau / dt, 0.0), k - 1.0)
+    i = min(int(s), k - 2)
+    base = int(off) + i
+    return tab[base] + (s - i) * (tab[base + 1] - tab[base])
+
+
+@njit
 def nominal_at(tab, p, col, tau):
-    """Nominal column ``col`` (layout.NOM_*) at nominal time tau, linear between samples."""
+    """Nominal column ``col`` (layout.NOM_*) at nominal time tau."""
     n = int(p[P_NOM_N])
-    s = min(max(tau / p[P_NOM_DT], 0.0), n - 1.0)
-    i = min(int(s), n - 2)
-    f = s - i
-    base = int(p[P_NOM_OFF]) + col * n + i
-    return tab[base] + f * (tab[base + 1] - tab[base])
+    return grid_at(tab, p[P_NOM_OFF] + col * n, n, p[P_NOM_DT], tau)
 
 
 @njit

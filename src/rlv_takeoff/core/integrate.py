@@ -10,7 +10,7 @@ from the start of the step, to 1e-9 s.
 import math
 
 from .._jit import njit
-from .eom import derivatives
+from .eom import actuator_derivatives, derivatives
 from .frames import dcm_bg, euler_from_dcm, quat_from_euler
 from .layout import (
     A_P_ML,
@@ -64,19 +64,25 @@ TERMINAL_EVENTS = (E_TAIL_STRIKE, E_EXCURSION, E_OVERRUN, E_RECONTACT, E_SAFE_H)
 
 
 @njit
-def rk4_step(x, u, d, p, h, x_out, work, aux):
-    """Classical RK4 over h with commands and discrete state held; ``work`` is (5, N_X)."""
+def rk4_step(x, u, d, p, h, x_out, work, aux, xdot0, have_xdot0):
+    """Classical RK4 over h with commands and discrete state held; ``work`` is (5, N_X).
+    With ``have_xdot0`` the derivative at x from the last event evaluation is reused as the
+    first stage, with only the actuator rows refreshed for the current commands."""
     k1, k2, k3, k4, xt = work[0], work[1], work[2], work[3], work[4]
-    derivatives(x, u, d, p, k1, aux)
+    if have_xdot0:
+        k1[:] = xdot0
+        actuator_derivatives(x, u, p, k1)
+    else:
+        derivatives(x, u, d, p, k1, aux, False)
     for i in range(N_X):
         xt[i] = x[i] + 0.5 * h * k1[i]
-    derivatives(xt, u, d, p, k2, aux)
+    derivatives(xt, u, d, p, k2, aux, False)
     for i in range(N_X):
         xt[i] = x[i] + 0.5 * h * k2[i]
-    derivatives(xt, u, d, p, k3, aux)
+    derivatives(xt, u, d, p, k3, aux, False)
     for i in range(N_X):
         xt[i] = x[i] + h * k3[i]
-    derivatives(xt, u, d, p, k4, aux)
+    derivatives(xt, u, d, p, k4, aux, False)
     for i in range(N_X):
         x_out[i] = x[i] + h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
 
@@ -120,7 +126,7 @@ def locate_event(j, x, u, d, p, h, g_lo, g_hi, x_try, work, g_try, xdot, aux):
         s = (lo * g_hi - hi * g_lo) / (g_hi - g_lo)
         if not (lo < s < hi):
             s = 0.5 * (lo + hi)
-        rk4_step(x, u, d, p, s * h, x_try, work, aux)
+        rk4_step(x, u, d, p, s * h, x_try, work, aux, xdot, False)
         event_values(x_try, u, d, p, g_try, xdot, aux)
         gs = g_try[j]
         if gs < 0.0:

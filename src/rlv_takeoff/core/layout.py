@@ -61,7 +61,7 @@ PARAM_NAMES = (
     # force switches (1.0 on, 0.0 off)
     "on_gravity", "on_aero", "on_thrust", "on_gear",
     # run control
-    "dt", "t_end", "H_stop", "control_period",
+    "dt", "t_end", "H_stop", "control_period", "log_every",
     # open-loop control law (core/openloop.py); schedules live in the table array
     "thr_off", "thr_n", "elev_off", "elev_n", "elev_by_speed",
     "hold_on", "hold_target", "hold_engage", "hold_kp", "hold_ki", "hold_kd",
@@ -74,10 +74,10 @@ PARAM_NAMES = (
     "guid_period", "zeta_V", "zeta_H", "wnV_off", "wnV_n", "wnH_off", "wnH_n", "reanchor",
     "thr_min", "thr_max", "alpha_min", "alpha_max",
     # MPC (25)-(29): horizon, first-row gains; IMPC (30)-(31) estimator
-    "mpc_n", "mpc_row_off", "mpc_sum_g", "mpc_sum_gk", "kf_tau", "kf_min", "kf_max",
+    "mpc_n", "mpc_preview_off", "mpc_sum_g", "mpc_sum_gk", "kf_tau", "kf_min", "kf_max",
     "kf_u_min",
     # lateral guidance (24), lateral MPC (33)-(38), allocation (32), (39)
-    "lat_V_on", "lat_k1", "lat_k2", "lat_k3", "beta_max", "latmpc_row_off", "latmpc_sum_g",
+    "lat_V_on", "lat_k1", "lat_k2", "lat_k3", "beta_max", "latmpc_sum_g",
     "latmpc_sum_gk", "K_beta", "alloc_V1", "alloc_V2",
 )
 (P_J_X, P_J_Y, P_J_Z, P_S, P_B, P_C_A,
@@ -95,7 +95,7 @@ PARAM_NAMES = (
  P_DE_MAX, P_DE_RATE, P_DE_TAU, P_DR_MAX, P_DR_RATE, P_DR_TAU,
  P_DA_MAX, P_DA_RATE, P_DA_TAU, P_DNW_MAX, P_DNW_RATE, P_DNW_TAU,
  P_ON_GRAVITY, P_ON_AERO, P_ON_THRUST, P_ON_GEAR,
- P_DT, P_T_END, P_H_STOP, P_CONTROL_PERIOD,
+ P_DT, P_T_END, P_H_STOP, P_CONTROL_PERIOD, P_LOG_EVERY,
  P_THR_OFF, P_THR_N, P_ELEV_OFF, P_ELEV_N, P_ELEV_BY_SPEED,
  P_HOLD_ON, P_HOLD_TARGET, P_HOLD_ENGAGE, P_HOLD_KP, P_HOLD_KI, P_HOLD_KD,
  P_MODE, P_IDEAL, P_PITCH_CTRL,
@@ -103,9 +103,9 @@ PARAM_NAMES = (
  P_ROT_RATE, P_NOM_THR,
  P_GUID_PERIOD, P_ZETA_V, P_ZETA_H, P_WNV_OFF, P_WNV_N, P_WNH_OFF, P_WNH_N, P_REANCHOR,
  P_THR_MIN, P_THR_MAX, P_ALPHA_MIN, P_ALPHA_MAX,
- P_MPC_N, P_MPC_ROW_OFF, P_MPC_SUM_G, P_MPC_SUM_GK, P_KF_TAU, P_KF_MIN, P_KF_MAX,
+ P_MPC_N, P_MPC_PREVIEW_OFF, P_MPC_SUM_G, P_MPC_SUM_GK, P_KF_TAU, P_KF_MIN, P_KF_MAX,
  P_KF_U_MIN,
- P_LAT_V_ON, P_LAT_K1, P_LAT_K2, P_LAT_K3, P_BETA_MAX, P_LATMPC_ROW_OFF, P_LATMPC_SUM_G,
+ P_LAT_V_ON, P_LAT_K1, P_LAT_K2, P_LAT_K3, P_BETA_MAX, P_LATMPC_SUM_G,
  P_LATMPC_SUM_GK, P_K_BETA, P_ALLOC_V1, P_ALLOC_V2,
  ) = range(len(PARAM_NAMES))
 N_P = len(PARAM_NAMES)

@@ -120,6 +120,7 @@ from .layout import (
     P_CONTROL_PERIOD,
     P_DT,
     P_IDEAL,
+    P_LOG_EVERY,
     P_PITCH_GROUND,
     P_T_END,
     P_T_MAX,
@@ -239,6 +240,8 @@ def simulate(x0, d0, p, tab, log, events):
     n_ctrl = max(1, int(p[P_CONTROL_PERIOD] / dt + 0.5))
     n_log, n_ev = 0, 0
     t = 0.0
+    ideal = p[P_IDEAL] > 0.5
+    log_every = int(p[P_LOG_EVERY])  # 0: the first row, the events and the last row only
 
     event_values(x, u, d, p, g0, xdot, aux)
     controller(t, 0, False, x, aux, d, p, tab, c, u)
@@ -255,7 +258,9 @@ def simulate(x0, d0, p, tab, log, events):
                 event_values(x, u, d, p, g0, xdot, aux)
         h = dt
         while True:
-            rk4_step(x, u, d, p, h, x_new, work, aux)
+            # xdot holds the derivative at x (from its event evaluation) unless the attitude
+            # itself follows the commands (ideal mode)
+            rk4_step(x, u, d, p, h, x_new, work, aux, xdot, not ideal)
             event_values(x_new, u, d, p, g1, xdot, aux)
             s_min = 2.0
             for j in range(N_E):
@@ -269,7 +274,7 @@ def simulate(x0, d0, p, tab, log, events):
                 g0[:] = g1
                 break
             # advance to the earliest event and carry out every event that has fired by then
-            rk4_step(x, u, d, p, s_min * h, x_new, work, aux)
+            rk4_step(x, u, d, p, s_min * h, x_new, work, aux, xdot, False)
             event_values(x_new, u, d, p, g1, xdot, aux)
             x[:] = x_new
             t += s_min * h
@@ -300,9 +305,10 @@ def simulate(x0, d0, p, tab, log, events):
         x[X_Q3] *= nq
         if not _finite(x):
             return n_log, n_ev, S_NONFINITE
-        if n_log >= log.shape[0]:
-            return n_log, n_ev, S_LOG_FULL
-        record(log, n_log, (i + 1) * dt, x, u, d, aux, c, p)
-        n_log += 1
+        if (log_every > 0 and (i + 1) % log_every == 0) or i == n_steps - 1:
+            if n_log >= log.shape[0]:
+                return n_log, n_ev, S_LOG_FULL
+            record(log, n_log, (i + 1) * dt, x, u, d, aux, c, p)
+            n_log += 1
     return n_log, n_ev, S_TIME_LIMIT
 

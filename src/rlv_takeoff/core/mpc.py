@@ -16,7 +16,7 @@ import math
 
 from .._jit import njit
 from .design_model import pitch_moments
-from .guidance import nominal_at
+from .guidance import grid_at
 from .layout import (
     A_ALPHA,
     A_PITCH,
@@ -30,7 +30,6 @@ from .layout import (
     C_PREV_UT,
     C_PREV_WZ,
     D_PHASE,
-    NOM_ALPHA,
     P_CONTROL_PERIOD,
     P_J_X,
     P_J_Y,
@@ -42,10 +41,11 @@ from .layout import (
     P_KF_U_MIN,
     P_LATMPC_SUM_G,
     P_LATMPC_SUM_GK,
-    P_MPC_N,
-    P_MPC_ROW_OFF,
+    P_MPC_PREVIEW_OFF,
     P_MPC_SUM_G,
     P_MPC_SUM_GK,
+    P_NOM_DT,
+    P_NOM_N,
     PHASE_AIRBORNE,
     PHASE_THREE_WHEEL,
     X_DE,
@@ -61,16 +61,13 @@ def mpc_acceleration(alpha_cmd, alpha, omega_z, theta_dot, tab, p, tau_att):
     """First move (29) of the closed form (28): u = g . (y_c - y0) [rad/s^2].
 
     y0[k] = alpha + (k+1) h (omega_z - theta'); y_c[k] = alpha_cmd + alpha_nom(tau + (k+1) h)
-    - alpha_nom(tau). The first two terms collapse onto the precomputed sums of g."""
+    - alpha_nom(tau). The first two terms collapse onto the precomputed sums of g; the preview
+    term g . (alpha_nom(tau + (k+1) h) - alpha_nom(tau)) depends on tau alone and is tabulated
+    on the nominal's grid (``design.mpc_preview``), exact between samples since both are
+    linear in them."""
     h = p[P_CONTROL_PERIOD]
     u = p[P_MPC_SUM_G] * (alpha_cmd - alpha) - p[P_MPC_SUM_GK] * h * (omega_z - theta_dot)
-    off = int(p[P_MPC_ROW_OFF])
-    a0 = nominal_at(tab, p, NOM_ALPHA, tau_att)
-    for k in range(int(p[P_MPC_N])):
-        preview = nominal_at(tab, p, NOM_ALPHA, tau_att + (k + 1) * h) - a0
-        if preview != 0.0:
-            u += tab[off + k] * preview
-    return u
+    return u + grid_at(tab, p[P_MPC_PREVIEW_OFF], p[P_NOM_N], p[P_NOM_DT], tau_att)
 
 
 @njit
