@@ -74,3 +74,22 @@ def test_log_rate_thins_the_record_but_not_the_run():
     common = np.isin(full.column("t_s"), sparse.column("t_s"))
     np.testing.assert_array_equal(full.column("H_m")[common][:50],
                                   sparse.column("H_m")[:50])
+
+
+def test_benchmark_reports_every_key(tmp_path):
+    """The benchmark measures and writes; it asserts nothing about speed (machines vary)."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from rlv_takeoff.cli import app
+    out = tmp_path / "results.json"
+    result = CliRunner().invoke(app, ["bench", "--out", str(out), "--runs", "5", "--no-cold"])
+    assert result.exit_code == 0, result.output
+    r = json.loads(out.read_text())
+    for key in ("nominal_wall_s_median", "nominal_real_time_factor", "startup_s",
+                "jsbsim_real_time_factor", "ratio_vs_jsbsim", "logging_overhead",
+                "peak_memory_MiB", "scaling"):
+        assert key in r
+    assert r["nominal_sim_time_s"] > 90.0 and r["nominal_steps"] > 9000
+    assert "real-time factor" in result.output

@@ -26,9 +26,9 @@ from .simulate import simulate
 app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
                   help="Simulate, guide and control the autonomous horizontal takeoff of a "
                        "reusable launch vehicle (6-DOF, TLC guidance, MPC/IMPC).")
-err = Console(stderr=True, highlight=False, soft_wrap=True)
+err = Console(stderr=True, highlight=False, markup=False, soft_wrap=True)
 # tables stay readable when the output is a file or a pipe (rich would fold them to 80 columns)
-out = Console(highlight=False, width=None if Console().is_terminal else 160)
+out = Console(highlight=False, markup=False, width=None if Console().is_terminal else 160)
 
 ScenarioArg = Annotated[str, typer.Argument(
     help="A built-in scenario name (see `rlv-takeoff list`) or a scenario TOML file.")]
@@ -179,6 +179,61 @@ def plot(
               + (f" (missing {', '.join(missing)})" if folder.is_dir() else ""))
     paths, report = figures_and_report(runs, folder)
     out.print(f"redrew {len(paths)} figures in {folder / 'figures'}; report: {report}")
+
+
+@app.command()
+def bench(
+    out_file: Annotated[Path, typer.Option(
+        "--out", "-o", help="Where to write the measurements as JSON.")] = Path(
+        "benchmarks/results.json"),
+    runs: Annotated[int, typer.Option(min=5, help="Timed runs of each case (after a "
+                                                  "warm-up); medians are reported.")] = 20,
+    cold: Annotated[bool, typer.Option(
+        "--cold/--no-cold", help="Also time a first compilation with an empty cache "
+                                 "(about a minute).")] = True,
+) -> None:
+    """Measure the speed of the closed loop, side by side with JSBSim (install the `bench`
+    extra for it), and print one table."""
+    from .benchmark import run_benchmark, write_json
+
+    with err.status("benchmarking") as status:
+        results = run_benchmark(runs, cold=cold,
+                                progress=lambda what: status.update(f"benchmarking: {what}"))
+    write_json(results, out_file)
+    out.print(benchmark_table(results))
+    out.print(f"measurements in {out_file}")
+
+
+def benchmark_table(r: dict[str, Any]) -> Table:
+    """The one table of `bench`."""
+    table = Table("measurement", "value", title="rlv-takeoff speed (nominal: brake release to "
+                                                "500 m, TLC + IMPC + lateral MPC, logging on)")
+    ms = 1e3
+    rows = [
+        ("closed-loop run, median [ms]", f"{r['nominal_wall_s_median'] * ms:.2f} "
+         f"(min {r['nominal_wall_s_min'] * ms:.2f}, max {r['nominal_wall_s_max'] * ms:.2f}, "
+         f"{r['nominal_runs']} runs)"),
+        ("simulated time [s] / steps", f"{r['nominal_sim_time_s']:.1f} / {r['nominal_steps']}"),
+        ("real-time factor", f"{r['nominal_real_time_factor']:.0f}"),
+        ("integration steps per second", f"{r['nominal_steps_per_s']:.3g}"),
+        ("simulate() incl. nominal design [ms]", f"{r['simulate_wall_s_median'] * ms:.1f}"),
+        ("logging at every step vs off", f"+{r['logging_overhead'] * 100:.0f} %"),
+        ("new process to first result, warm cache [s]", f"{r['startup_s']:.2f}"),
+        ("peak memory of that process [MiB]", f"{r['peak_memory_MiB']:.0f}"),
+    ]
+    if "first_compilation_s" in r:
+        rows.append(("first result with an empty cache [s]", f"{r['first_compilation_s']:.1f}"))
+    if r.get("jsbsim"):
+        for name, j in r["jsbsim"].items():
+            rows.append((f"JSBSim {name}: real-time factor",
+                         f"{j['real_time_factor']:.0f} ({j['sim_time_s']:.0f} s in "
+                         f"{j['wall_s_median'] * ms:.0f} ms)"))
+        rows.append(("ours / JSBSim real-time factor", f"{r['ratio_vs_jsbsim']:.1f}"))
+    else:
+        rows.append(("JSBSim", "not installed (pip install -e '.[bench]')"))
+    for name, value in rows:
+        table.add_row(name, value)
+    return table
 
 
 def _overview(run_: RunResults) -> FigureSpec:

@@ -1,0 +1,193 @@
+"""Speed of the closed loop, measured side by side with JSBSim in one invocation.
+
+Times are wall-clock medians over repeated runs after a warm-up; speeds are reported as
+real-time factors (simulated seconds per wall second) and as ratios, never as pass/fail."""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from .config import Scenario, Vehicle, load_scenario, pack
+from .kernel import run_packed
+from .nominal import design_nominal
+from .simulate import simulate
+
+JSBSIM_SCRIPTS = ("scripts/c1723.xml", "scripts/B737_Runway.xml")
+FIRST_RESULT = "import rlv_takeoff as rt, resource; rt.simulate('nominal'); " \
+               "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)"
+
+
+@dataclass(frozen=True)
+class Timing:
+    median_s: float
+    min_s: float
+    max_s: float
+    runs: int
+
+
+def time_it(fn: Callable[[], Any], runs: int, warmup: int = 1) -> Timing:
+    for _ in range(warmup):
+        fn()
+    samples = []
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        fn()
+        samples.append(time.perf_counter() - t0)
+    return Timing(statistics.median(samples), min(samples), max(samples), runs)
+
+
+def _with(scenario: Scenario, **sections: dict[str, Any]) -> Scenario:
+    data = scenario.model_dump()
+    for key, values in sections.items():
+        data[key].update(values)
+    return Scenario.model_validate(data)
+
+
+def closed_loop(scenario: Scenario, vehicle: Vehicle, runs: int) -> tuple[Timing, float, int]:
+    """(timing of the compiled run alone, simulated seconds, integration steps)."""
+    packed = pack(scenario, vehicle, nominal=design_nominal(scenario, vehicle))
+    log, _, _ = run_packed(packed)
+    timing = time_it(lambda: run_packed(packed), runs)
+    t_sim = float(log[-1, 0])
+    return timing, t_sim, round(t_sim / scenario.run.dt_s)
+
+
+def startup(runs: int = 3) -> tuple[Timing, float]:
+    """(time of a new process to its first closed-loop result with a warm cache, its peak
+    resident memory in MiB)."""
+    out: list[str] = []
+
+    def once() -> None:
+        out.append(subprocess.run([sys.executable, "-c", FIRST_RESULT], check=True,
+                                  capture_output=True, text=True).stdout)
+
+    timing = time_it(once, runs)
+    return timing, int(out[-1].strip().splitlines()[-1]) / 1024.0
+
+
+def first_compilation() -> float:
+    """Time of a new process to its first result with an empty compilation cache [s]."""
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-c", FIRST_RESULT], check=True, capture_output=True,
+                       env=env)
+        return time.perf_counter() - t0
+
+
+@contextlib.contextmanager
+def _quiet_stdout() -> Iterator[None]:
+    """JSBSim's script events print from C++: send file descriptor 1 to /dev/null."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    with open(os.devnull, "w") as null:
+        os.dup2(null.fileno(), 1)
+        try:
+            yield
+        finally:
+            os.dup2(saved, 1)
+            os.close(saved)
+
+
+def jsbsim_runs(runs: int) -> dict[str, dict[str, float]] | None:
+    """Real-time factor of JSBSim's shipped takeoff scripts, output disabled; None when the
+    ``bench`` extra (jsbsim) is not installed."""
+    try:
+        import jsbsim
+    except ImportError:
+        return None
+    root = jsbsim.get_default_root_dir()
+    results = {}
+    for script in JSBSIM_SCRIPTS:
+        t_sim: list[float] = []
+
+        def once(script: str = script, t_sim: list[float] = t_sim) -> None:
+            fdm = jsbsim.FGFDMExec(root)
+            fdm.set_debug_level(0)
+            fdm.disable_output()
+            fdm.load_script(script)
+            fdm.run_ic()
+            while fdm.run():
+                pass
+            t_sim.append(fdm.get_sim_time())
+
+        with _quiet_stdout():
+            timing = time_it(once, runs)
+        results[Path(script).stem] = {"wall_s_median": timing.median_s,
+                                      "sim_time_s": t_sim[-1],
+                                      "real_time_factor": t_sim[-1] / timing.median_s}
+    return results
+
+
+def run_benchmark(runs: int = 20, *, cold: bool = True,
+                  progress: Callable[[str], None] = lambda _: None) -> dict[str, Any]:
+    """Every measurement of docs/performance.md, as a dict (the keys of results.json)."""
+    scenario, vehicle = load_scenario("nominal")
+    progress("nominal closed loop")
+    timing, t_sim, steps = closed_loop(scenario, vehicle, runs)
+    res: dict[str, Any] = {
+        "nominal_wall_s_median": timing.median_s, "nominal_wall_s_min": timing.min_s,
+        "nominal_wall_s_max": timing.max_s, "nominal_runs": timing.runs,
+        "nominal_sim_time_s": t_sim, "nominal_steps": steps,
+        "nominal_real_time_factor": t_sim / timing.median_s,
+        "nominal_steps_per_s": steps / timing.median_s,
+    }
+    progress("end-to-end simulate()")
+    res["simulate_wall_s_median"] = time_it(lambda: simulate(scenario, vehicle),
+                                            max(5, runs // 4)).median_s
+    progress("logging off")
+    off, _, _ = closed_loop(_with(scenario, run={"log_every_steps": 0}), vehicle, runs)
+    res["log_off_wall_s_median"] = off.median_s
+    res["logging_overhead"] = timing.median_s / off.median_s - 1.0
+    progress("scaling")
+    res["scaling"] = scaling(scenario, vehicle, max(5, runs // 4))
+    progress("start-up with a warm cache")
+    start, rss = startup()
+    res["startup_s"], res["peak_memory_MiB"] = start.median_s, rss
+    if cold:
+        progress("first compilation (empty cache)")
+        res["first_compilation_s"] = first_compilation()
+    progress("JSBSim")
+    jsb = jsbsim_runs(max(3, runs // 4))
+    res["jsbsim"] = jsb
+    if jsb:
+        rtf = statistics.median(r["real_time_factor"] for r in jsb.values())
+        res["jsbsim_real_time_factor"] = rtf
+        res["ratio_vs_jsbsim"] = res["nominal_real_time_factor"] / rtf
+    else:
+        res["jsbsim_real_time_factor"] = None
+        res["ratio_vs_jsbsim"] = None
+    return res
+
+
+def scaling(scenario: Scenario, vehicle: Vehicle, runs: int) -> dict[str, list[list[float]]]:
+    """Wall time against simulated time, MPC horizon and log rate (one line each)."""
+    out: dict[str, list[list[float]]] = {"t_end_s": [], "horizon_steps": [],
+                                         "log_every_steps": []}
+    for t_end in (25.0, 50.0, 75.0, 200.0):
+        timing, t_sim, _ = closed_loop(_with(scenario, run={"t_end_s": t_end}), vehicle, runs)
+        out["t_end_s"].append([t_sim, timing.median_s])
+    for n in (50, 100, 200, 400):
+        timing, _, _ = closed_loop(_with(scenario, mpc={"horizon_steps": n}), vehicle, runs)
+        out["horizon_steps"].append([n, timing.median_s])
+    for every in (1, 10, 100, 0):
+        timing, _, _ = closed_loop(_with(scenario, run={"log_every_steps": every}), vehicle,
+                                   runs)
+        out["log_every_steps"].append([every, timing.median_s])
+    return out
+
+
+def write_json(results: dict[str, Any], path: Path) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(results, indent=2) + "\n")
