@@ -137,17 +137,23 @@ def _fig10(r: dict[str, RunResults]) -> str:
 def _pitch(name: str) -> Callable[[dict[str, RunResults]], str]:
     def text(r: dict[str, RunResults]) -> str:
         run = r[name]
-        K = run.timeseries["K_F_hat"].iloc[-1]
+        ts = run.timeseries
+        two = ts[ts["phase"] == 2]
+        K = two["K_F_hat"].iloc[-1] if len(two) else float("nan")
         return (f"Reaches 500 m at {_m(run, 't_H_safe_s'):.1f} s; alpha follows its command to "
                 f"{_m(run, 'alpha_rms_error_deg'):.3f} deg rms, H error "
                 f"{_m(run, 'H_rms_error_m'):.2f} m rms, elevator up to "
-                f"{_m(run, 'max_abs_delta_e_deg'):.1f} deg. The IMPC estimate absorbs the "
-                f"pitching-moment error (K_F = {K:.3f} at the end).")
+                f"{_m(run, 'max_abs_delta_e_deg'):.1f} deg. The feedback of the MPC absorbs the "
+                f"error; K_F still reads the ground effect (K_F = {K:.3f} at lift-off, 1 in the "
+                "climb): near trim a factor on the whole pitching moment cancels out of (31), "
+                "and it does not move the trim either.")
     return text
 
 
 def _settle(run: RunResults, frac: float) -> tuple[float, float]:
+    """(X, t) from which the runway offset stays below ``frac`` of its start, on the ground."""
     ts = run.timeseries
+    ts = ts[ts["phase"] > 1.5]
     Y0 = abs(ts["Y_m"].iloc[0])
     big = np.nonzero(np.abs(ts["Y_m"].to_numpy()) > frac * Y0)[0]
     i = min(int(big[-1]) + 1, len(ts) - 1) if big.size else 0
@@ -184,8 +190,8 @@ def _fig15(r: dict[str, RunResults]) -> str:
     X, _ = _settle(run, 0.1)
     _, _, Ymax = _gust(run)
     ts = run.timeseries
-    return (f"The 2 m offset is below 0.2 m after {X:.0f} m of runway (nose wheel first, the "
-            f"rudder taking over between 20 and 60 m/s); after the gust |Y| stays below "
+    return (f"The 2 m offset stays below 0.2 m from {X:.0f} m down the runway on (nose wheel "
+            f"first, the rudder taking over between 20 and 60 m/s); after the gust |Y| stays below "
             f"{Ymax:.2f} m, with up to {ts['delta_r_deg'].abs().max():.1f} deg of rudder and "
             f"{ts['delta_a_deg'].abs().max():.1f} deg of aileron; Y = "
             f"{_m(run, 'Y_final_m'):.3f} m at 500 m.")

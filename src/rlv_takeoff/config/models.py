@@ -135,7 +135,7 @@ class Initial(Strict):
     theta_deg: Angle90 = 0.0              # flight-path angle of the initial velocity
     psi_V_deg: Angle180 | None = None     # heading of the initial velocity; default: yaw
     omega_deg_s: tuple[float, float, float] = (0.0, 0.0, 0.0)  # omega_x, omega_y, omega_z
-    throttle: Unit | None = None          # default: the throttle schedule at t = 0
+    throttle: Unit | None = None          # default: schedule at t = 0, or nominal.throttle
 
 
 class MassOverride(Strict):

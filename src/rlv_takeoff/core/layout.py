@@ -68,7 +68,7 @@ PARAM_NAMES = (
     # control mode (MODE_*), ideal attitude, pitch controller (PITCH_*)
     "mode", "ideal_attitude", "pitch_ctrl",
     # nominal trajectory: uniform table (NOM_* columns) and its program
-    "nom_off", "nom_n", "nom_dt", "nom_t_liftoff", "nom_t_rotation", "V_R", "pitch_climb",
+    "nom_off", "nom_n", "nom_dt", "nom_t_liftoff", "V_R", "pitch_climb",
     "rotation_rate", "nom_throttle",
     # TLC guidance (9)-(23): period, damping, natural-frequency schedules (V -> omega_n)
     "guid_period", "zeta_V", "zeta_H", "wnV_off", "wnV_n", "wnH_off", "wnH_n", "reanchor",
@@ -99,7 +99,7 @@ PARAM_NAMES = (
  P_THR_OFF, P_THR_N, P_ELEV_OFF, P_ELEV_N, P_ELEV_BY_SPEED,
  P_HOLD_ON, P_HOLD_TARGET, P_HOLD_ENGAGE, P_HOLD_KP, P_HOLD_KI, P_HOLD_KD,
  P_MODE, P_IDEAL, P_PITCH_CTRL,
- P_NOM_OFF, P_NOM_N, P_NOM_DT, P_NOM_T_LOF, P_NOM_T_ROT, P_V_R, P_PITCH_CLIMB,
+ P_NOM_OFF, P_NOM_N, P_NOM_DT, P_NOM_T_LOF, P_V_R, P_PITCH_CLIMB,
  P_ROT_RATE, P_NOM_THR,
  P_GUID_PERIOD, P_ZETA_V, P_ZETA_H, P_WNV_OFF, P_WNV_N, P_WNH_OFF, P_WNH_N, P_REANCHOR,
  P_THR_MIN, P_THR_MAX, P_ALPHA_MIN, P_ALPHA_MAX,
@@ -136,7 +136,7 @@ N_A = len(AUX_NAMES)
 CTRL_NAMES = (
     "hold_engaged", "hold_integral",
     # guidance: integral of the speed error, nominal time shift, references, TLC design values
-    "int_dV", "tau_shift", "anchored", "t_guid", "V_ref", "H_ref", "H_dot_ref", "alpha_ref",
+    "int_dV", "tau_shift", "anchored", "V_ref", "H_ref", "H_dot_ref", "alpha_ref",
     "d_alpha", "d_thr", "omega_n_V", "omega_n_H", "cond_B", "tlc_violation",
     # pitch control: IMPC estimate and the previous step's modelled moments
     "K_F", "prev_ok", "prev_omega_z", "prev_MF", "prev_uT", "prev_phase", "t_rotation",
@@ -144,7 +144,7 @@ CTRL_NAMES = (
     "int_dY", "lat_on", "beta_cmd", "M_yc", "M_xc", "k_l",
 )
 (C_HOLD_ENGAGED, C_HOLD_INTEGRAL,
- C_INT_DV, C_TAU_SHIFT, C_ANCHORED, C_T_GUID, C_V_REF, C_H_REF, C_HDOT_REF, C_ALPHA_REF,
+ C_INT_DV, C_TAU_SHIFT, C_ANCHORED, C_V_REF, C_H_REF, C_HDOT_REF, C_ALPHA_REF,
  C_D_ALPHA, C_D_THR, C_WN_V, C_WN_H, C_COND_B, C_TLC_VIOLATION,
  C_K_F, C_PREV_OK, C_PREV_WZ, C_PREV_MF, C_PREV_UT, C_PREV_PHASE, C_T_ROT,
  C_INT_DY, C_LAT_ON, C_BETA_CMD, C_MYC, C_MXC, C_K_L,
