@@ -24,6 +24,8 @@ from .layout import (
     C_HDOT_REF,
     C_INT_DV,
     C_INT_DY,
+    C_K_A0,
+    C_K_T0,
     C_LAT_ON,
     C_TAU_SHIFT,
     C_TLC_VIOLATION,
@@ -191,6 +193,8 @@ def tlc_step(t, x, aux_V, d, p, tab, c):
     if not pinned:
         c[C_INT_DV] += e[1] * p[P_GUID_PERIOD]
     c[C_D_ALPHA], c[C_D_THR] = d_alpha, d_thr
+    for j in range(4):
+        c[C_K_A0 + j], c[C_K_T0 + j] = K[0, j], K[1, j]
     c[C_WN_V], c[C_WN_H], c[C_COND_B] = wn_V, wn_H, cond
 
 

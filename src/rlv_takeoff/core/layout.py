@@ -142,12 +142,15 @@ CTRL_NAMES = (
     "K_F", "prev_ok", "prev_omega_z", "prev_MF", "prev_uT", "prev_phase", "t_rotation",
     # lateral: guidance integral and switch, command, moments demanded, allocation factor
     "int_dY", "lat_on", "beta_cmd", "M_yc", "M_xc", "k_l",
+    # the TLC gain K(t) of the last guidance update, rows [d alpha, d throttle]
+    "K_a0", "K_a1", "K_a2", "K_a3", "K_t0", "K_t1", "K_t2", "K_t3",
 )
 (C_HOLD_ENGAGED, C_HOLD_INTEGRAL,
  C_INT_DV, C_TAU_SHIFT, C_ANCHORED, C_V_REF, C_H_REF, C_HDOT_REF, C_ALPHA_REF,
  C_D_ALPHA, C_D_THR, C_WN_V, C_WN_H, C_COND_B, C_TLC_VIOLATION,
  C_K_F, C_PREV_OK, C_PREV_WZ, C_PREV_MF, C_PREV_UT, C_PREV_PHASE, C_T_ROT,
  C_INT_DY, C_LAT_ON, C_BETA_CMD, C_MYC, C_MXC, C_K_L,
+ C_K_A0, C_K_A1, C_K_A2, C_K_A3, C_K_T0, C_K_T1, C_K_T2, C_K_T3,
  ) = range(len(CTRL_NAMES))
 N_C = len(CTRL_NAMES)
 
@@ -191,6 +194,11 @@ LOG_COLUMNS = (
     ("omega_n_V_rad_s", 1.0), ("omega_n_H_rad_s", 1.0), ("cond_B_a", 1.0),
     ("tlc_violation", 1.0),
     ("beta_cmd_deg", _DEG), ("M_yc_Nm", 1.0), ("M_xc_Nm", 1.0), ("k_l", 1.0),
+    # TLC gains (13), SI: alpha rows in rad, throttle rows in 1, per unit of int dV [m],
+    # dV [m/s], dH [m], dH' [m/s]; and the damping of the two channels
+    ("K_alpha_intV", 1.0), ("K_alpha_V", 1.0), ("K_alpha_H", 1.0), ("K_alpha_Hdot", 1.0),
+    ("K_thr_intV", 1.0), ("K_thr_V", 1.0), ("K_thr_H", 1.0), ("K_thr_Hdot", 1.0),
+    ("zeta_V", 1.0), ("zeta_H", 1.0),
 )
 (L_T, L_X, L_Y, L_H, L_HDOT, L_V, L_THETA, L_PSI_V, L_ALPHA, L_BETA, L_GAMMA_V,
  L_PITCH, L_YAW, L_ROLL, L_WX, L_WY, L_WZ, L_M, L_T_N, L_THR, L_THR_CMD,
@@ -199,5 +207,7 @@ LOG_COLUMNS = (
  L_MX, L_MY, L_MZ, L_K_GE, L_WIND_Z, L_GEAR_DOWN, L_PHASE,
  L_H_REF, L_V_REF, L_HDOT_REF, L_ALPHA_REF, L_ALPHA_CMD, L_THRUST_CMD, L_K_F,
  L_WN_V, L_WN_H, L_COND_B, L_TLC_VIOLATION, L_BETA_CMD, L_MYC, L_MXC, L_K_L,
+ L_K_ALPHA_INTV, L_K_ALPHA_V, L_K_ALPHA_H, L_K_ALPHA_HDOT, L_K_THR_INTV, L_K_THR_V,
+ L_K_THR_H, L_K_THR_HDOT, L_ZETA_V, L_ZETA_H,
  ) = range(len(LOG_COLUMNS))
 N_L = len(LOG_COLUMNS)

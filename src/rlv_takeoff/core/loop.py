@@ -38,6 +38,7 @@ from .layout import (
     C_COND_B,
     C_H_REF,
     C_HDOT_REF,
+    C_K_A0,
     C_K_F,
     C_K_L,
     C_MXC,
@@ -73,6 +74,7 @@ from .layout import (
     L_H_REF,
     L_HDOT,
     L_HDOT_REF,
+    L_K_ALPHA_INTV,
     L_K_F,
     L_K_GE,
     L_K_L,
@@ -112,6 +114,8 @@ from .layout import (
     L_X,
     L_Y,
     L_YAW,
+    L_ZETA_H,
+    L_ZETA_V,
     N_A,
     N_C,
     N_E,
@@ -124,6 +128,8 @@ from .layout import (
     P_PITCH_GROUND,
     P_T_END,
     P_T_MAX,
+    P_ZETA_H,
+    P_ZETA_V,
     PHASE_AIRBORNE,
     PHASE_THREE_WHEEL,
     PHASE_TWO_WHEEL,
@@ -185,6 +191,9 @@ def record(log, n, t, x, u, d, aux, c, p):
     r[L_WN_V], r[L_WN_H], r[L_COND_B] = c[C_WN_V], c[C_WN_H], c[C_COND_B]
     r[L_TLC_VIOLATION] = c[C_TLC_VIOLATION]
     r[L_BETA_CMD], r[L_MYC], r[L_MXC], r[L_K_L] = u[U_BETA_CMD], c[C_MYC], c[C_MXC], c[C_K_L]
+    for j in range(8):  # the eight gains are consecutive in both arrays
+        r[L_K_ALPHA_INTV + j] = c[C_K_A0 + j]
+    r[L_ZETA_V], r[L_ZETA_H] = p[P_ZETA_V], p[P_ZETA_H]
 
 
 @njit
