@@ -85,10 +85,9 @@ def _nominal_program(t, aux, p, c):
 
 
 @njit
-def _lateral(tick, liftoff_now, x, aux, p, c, u, airborne):
+def _lateral(guidance_now, x, aux, p, c, u, airborne):
     """Lateral guidance every guidance period, lateral MPC and allocation every control tick."""
-    n_guid = max(1, int(p[P_GUID_PERIOD] / p[P_CONTROL_PERIOD] + 0.5))
-    if tick % n_guid == 0 or liftoff_now:
+    if guidance_now:
         lateral_pid_step(x[X_Y], x[X_VZ], aux[A_V], p, c)
     u[U_BETA_CMD] = c[C_BETA_CMD]
     if p[P_IDEAL] > 0.5:
@@ -122,8 +121,6 @@ def controller(t, tick, liftoff_now, x, aux, d, p, tab, c, u):
     u[U_DR], u[U_DA], u[U_DNW], u[U_BETA_CMD] = 0.0, 0.0, 0.0, 0.0
     phase = d[D_PHASE]
     airborne = phase == PHASE_AIRBORNE
-    if mode != MODE_NOMINAL:
-        _lateral(tick, liftoff_now, x, aux, p, c, u, airborne)
     if mode == MODE_NOMINAL:
         alpha_cmd = _nominal_program(t, aux, p, c)
         u[U_THR] = p[P_NOM_THR]
@@ -132,7 +129,9 @@ def controller(t, tick, liftoff_now, x, aux, d, p, tab, c, u):
         if liftoff_now:
             anchor_at_liftoff(t, c, p)
         n_guid = max(1, int(p[P_GUID_PERIOD] / p[P_CONTROL_PERIOD] + 0.5))
-        if tick % n_guid == 0 or liftoff_now:
+        guidance_now = tick % n_guid == 0 or liftoff_now
+        _lateral(guidance_now, x, aux, p, c, u, airborne)
+        if guidance_now:
             tlc_step(t, x, aux[A_V], d, p, tab, c)
         alpha_cmd, u[U_THR] = tlc_commands(t, d, p, tab, c)
         _, tau_att = nominal_time(t, c, p, airborne)
