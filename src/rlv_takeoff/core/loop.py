@@ -262,7 +262,7 @@ def simulate(x0, d0, p, tab, log, events):
         t = i * dt
         if i % n_ctrl == 0 and i > 0:
             controller(t, i // n_ctrl, False, x, aux, d, p, tab, c, u)
-            if p[P_IDEAL] > 0.5:  # the attitude, hence every event function, follows u
+            if ideal:  # the attitude, hence every event function, follows the commands
                 n_ev = _ideal_rotation(t, x, u, d, p, aux, events, n_ev)
                 event_values(x, u, d, p, g0, xdot, aux)
         h = dt
