@@ -6,22 +6,14 @@ from typing import Any
 
 import numpy as np
 
-from rlv_takeoff.config import Scenario, load_vehicle, pack
+from rlv_takeoff.config import Scenario, load_vehicle, override, pack
 from rlv_takeoff.core import layout as lay
 from rlv_takeoff.core.eom import derivatives
 
 
-def _merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
-    out = dict(base)
-    for k, v in over.items():
-        out[k] = _merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
-    return out
-
-
 def scenario(base: Scenario | None = None, **sections: Any) -> Scenario:
     """A scenario: ``base`` (or the defaults) with ``sections`` laid over it."""
-    data = base.model_dump() if base is not None else {}
-    return Scenario.model_validate(_merge(data, sections))
+    return override(base if base is not None else Scenario(), **sections)
 
 
 def evaluate(sc: Scenario, x: np.ndarray | None = None, u: np.ndarray | None = None,

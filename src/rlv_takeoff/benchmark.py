@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .config import Scenario, Vehicle, load_scenario, pack
+from .config import Scenario, Vehicle, load_scenario, override, pack
 from .kernel import run_packed
 from .nominal import design_nominal
 from .simulate import simulate
@@ -45,13 +45,6 @@ def time_it(fn: Callable[[], Any], runs: int, warmup: int = 1) -> Timing:
         fn()
         samples.append(time.perf_counter() - t0)
     return Timing(statistics.median(samples), min(samples), max(samples), runs)
-
-
-def _with(scenario: Scenario, **sections: dict[str, Any]) -> Scenario:
-    data = scenario.model_dump()
-    for key, values in sections.items():
-        data[key].update(values)
-    return Scenario.model_validate(data)
 
 
 def closed_loop(scenario: Scenario, vehicle: Vehicle, runs: int) -> tuple[Timing, float, int]:
@@ -147,7 +140,7 @@ def run_benchmark(runs: int = 20, *, cold: bool = True,
     res["simulate_wall_s_median"] = time_it(lambda: simulate(scenario, vehicle),
                                             max(5, runs // 4)).median_s
     progress("logging off")
-    off, _, _ = closed_loop(_with(scenario, run={"log_every_steps": 0}), vehicle, runs)
+    off, _, _ = closed_loop(override(scenario, run={"log_every_steps": 0}), vehicle, runs)
     res["log_off_wall_s_median"] = off.median_s
     res["logging_overhead"] = timing.median_s / off.median_s - 1.0
     progress("scaling")
@@ -176,13 +169,13 @@ def scaling(scenario: Scenario, vehicle: Vehicle, runs: int) -> dict[str, list[l
     out: dict[str, list[list[float]]] = {"t_end_s": [], "horizon_steps": [],
                                          "log_every_steps": []}
     for t_end in (25.0, 50.0, 75.0, 200.0):
-        timing, t_sim, _ = closed_loop(_with(scenario, run={"t_end_s": t_end}), vehicle, runs)
+        timing, t_sim, _ = closed_loop(override(scenario, run={"t_end_s": t_end}), vehicle, runs)
         out["t_end_s"].append([t_sim, timing.median_s])
     for n in (50, 100, 200, 400):
-        timing, _, _ = closed_loop(_with(scenario, mpc={"horizon_steps": n}), vehicle, runs)
+        timing, _, _ = closed_loop(override(scenario, mpc={"horizon_steps": n}), vehicle, runs)
         out["horizon_steps"].append([n, timing.median_s])
     for every in (1, 10, 100, 0):
-        timing, _, _ = closed_loop(_with(scenario, run={"log_every_steps": every}), vehicle,
+        timing, _, _ = closed_loop(override(scenario, run={"log_every_steps": every}), vehicle,
                                    runs)
         out["log_every_steps"].append([every, timing.median_s])
     return out

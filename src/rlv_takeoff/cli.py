@@ -17,7 +17,7 @@ from rich.table import Table
 from . import __version__
 from .config import ConfigError, Scenario, Vehicle, builtin_names, load_scenario
 from .paper import PAPER_SCENARIOS
-from .plots import FIGURES, FigureSpec, Panel, Series, draw
+from .plots import FigureSpec, Panel, Series, draw, required_scenarios
 from .report import SUMMARY_KEYS, format_value, summary_rows
 from .reproduce import figures_and_report, load_folder, run_scenarios
 from .results import ResultsError, RunResults, load_results, write_results
@@ -172,8 +172,7 @@ def plot(
         runs = load_folder(folder)
     except ResultsError as exc:
         _fail(str(exc))
-    missing = sorted({s.scenario for f in FIGURES.values() for p in f.panels for s in p.series}
-                     - set(runs))
+    missing = sorted(set(required_scenarios()) - set(runs))
     if not folder.is_dir() or missing:
         _fail(f"{folder}: not a results folder of `run` or `reproduce`"
               + (f" (missing {', '.join(missing)})" if folder.is_dir() else ""))

@@ -89,10 +89,8 @@ def design_nominal(scenario: Scenario, vehicle: Vehicle) -> Nominal:
     t = log[:, lay.L_T]
     keep = np.concatenate([np.diff(t) > 0.0, [True]])  # event rows repeat a time
     grid = dt * np.arange(int(t[-1] / dt) + 1)
-    sources = {"V": lay.L_V, "theta": lay.L_THETA, "H": lay.L_H, "H_dot": lay.L_HDOT,
-               "alpha": lay.L_ALPHA, "pitch": lay.L_PITCH, "delta_e": lay.L_DE,
-               "throttle": lay.L_THR, "m": lay.L_M}
-    table = np.array([np.interp(grid, t[keep], log[keep, sources[n]])
-                      for n in lay.NOMINAL_NAMES])
+    names = [name for name, _ in lay.LOG_COLUMNS]
+    table = np.array([np.interp(grid, t[keep], log[keep, names.index(column)])
+                      for column in lay.NOMINAL_LOG_COLUMNS])
     return Nominal(dt=dt, table=table, t_rotation=float(times["nose_wheel_liftoff"]),
                    t_liftoff=float(times["liftoff"]), V_R=float(V_R), V_authority=float(V_auth))

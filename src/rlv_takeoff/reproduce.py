@@ -6,7 +6,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from pathlib import Path
 
-from .config import load_scenario
+from .config import load_scenario, override
 from .paper import PAPER_SCENARIOS
 from .plots import draw_all
 from .report import write_report
@@ -23,9 +23,7 @@ def run_scenarios(out: Path, names: tuple[str, ...] = PAPER_SCENARIOS,
     for name in names:
         scenario, vehicle = load_scenario(name)
         if t_end_s is not None:
-            run = scenario.run.model_copy(update={"t_end_s": min(t_end_s,
-                                                                 scenario.run.t_end_s)})
-            scenario = scenario.model_copy(update={"run": run})
+            scenario = override(scenario, run={"t_end_s": min(t_end_s, scenario.run.t_end_s)})
         write_results(simulate(scenario, vehicle), out / name)
         runs[name] = load_results(out / name)
         if progress is not None:

@@ -5,7 +5,6 @@ so a failed run never leaves a half-written folder; ``load_results`` reads one b
 from __future__ import annotations
 
 import json
-import math
 import shutil
 import tempfile
 from dataclasses import dataclass
@@ -19,14 +18,6 @@ from .core import layout as lay
 if TYPE_CHECKING:
     from .nominal import Nominal
     from .simulate import Result
-
-# output name and scale of each nominal column
-NOMINAL_COLUMNS = {"V": ("V_mps", 1.0), "theta": ("theta_deg", 180 / math.pi),
-                   "H": ("H_m", 1.0), "H_dot": ("H_dot_mps", 1.0),
-                   "alpha": ("alpha_deg", 180 / math.pi), "pitch": ("pitch_deg", 180 / math.pi),
-                   "delta_e": ("delta_e_deg", 180 / math.pi), "throttle": ("throttle", 1.0),
-                   "m": ("mass_kg", 1.0)}
-
 
 class ResultsError(ValueError):
     """A folder that is not a readable results folder; the message is one line."""
@@ -46,10 +37,10 @@ class RunResults:
 
 def nominal_frame(nominal: Nominal) -> pd.DataFrame:
     """The nominal trajectory as a table with units in the column names."""
+    scale = dict(lay.LOG_COLUMNS)
     data = {"t_s": nominal.t}
-    for name in lay.NOMINAL_NAMES:
-        column, scale = NOMINAL_COLUMNS[name]
-        data[column] = nominal.column(name) * scale
+    for name, column in zip(lay.NOMINAL_NAMES, lay.NOMINAL_LOG_COLUMNS, strict=True):
+        data[column] = nominal.column(name) * scale[column]
     return pd.DataFrame(data)
 
 

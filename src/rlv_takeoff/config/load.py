@@ -50,12 +50,12 @@ def _nest(keys: list[str], value: Any) -> dict[str, Any]:
     return {keys[0]: value if len(keys) == 1 else _nest(keys[1:], value)}
 
 
-def _merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
-    """``over`` laid onto ``base``, table by table."""
+def merge_tables(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
+    """``over`` laid onto ``base``, table by table (as a file is laid over the defaults)."""
     out = dict(base)
     for key, value in over.items():
         if isinstance(value, dict) and isinstance(out.get(key), dict):
-            out[key] = _merge(out[key], value)
+            out[key] = merge_tables(out[key], value)
         else:
             out[key] = value
     return out
@@ -74,7 +74,7 @@ def load_vehicle(ref: str = "default", base_dir: Path | None = None) -> Vehicle:
         path = Path(ref)
         if not path.is_absolute() and base_dir is not None:
             path = base_dir / path
-        data = _merge(data, _read_toml(_read_file(path), str(path)))
+        data = merge_tables(data, _read_toml(_read_file(path), str(path)))
         return _validate(Vehicle, data, str(path))
     return _validate(Vehicle, data, "defaults/vehicle.toml")
 
@@ -105,7 +105,7 @@ def load_scenario(source: str | Path,
     text, origin, base_dir = _scenario_source(str(source))
     data = _read_toml(text, origin)
     for key, value in overrides:
-        data = _merge(data, _nest(key.split("."), value))
+        data = merge_tables(data, _nest(key.split("."), value))
     if overrides:
         origin += " with " + " ".join(f"--set {k}={v!r}" for k, v in overrides)
     scenario = _validate(Scenario, data, origin)
@@ -128,3 +128,10 @@ def _scenario_source(source: str) -> tuple[str, str, Path | None]:
     hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
     raise ConfigError(f"unknown scenario '{source}': not a built-in name "
                       f"(rlv-takeoff list) nor a .toml file{hint}")
+
+
+def override(scenario: Scenario, **sections: dict[str, Any]) -> Scenario:
+    """``scenario`` with ``sections`` (nested tables, as in the TOML file) laid over it and
+    validated again, e.g. ``override(sc, run={"t_end_s": 20.0})``."""
+    data = merge_tables(scenario.model_dump(), sections)
+    return _validate(Scenario, data, f"scenario '{scenario.name}' with overrides")

@@ -211,3 +211,8 @@ LOG_COLUMNS = (
  L_K_THR_H, L_K_THR_HDOT, L_ZETA_V, L_ZETA_H,
  ) = range(len(LOG_COLUMNS))
 N_L = len(LOG_COLUMNS)
+
+# the log channel each nominal column is sampled from (and written back out as)
+NOMINAL_LOG_COLUMNS = ("V_mps", "theta_deg", "H_m", "H_dot_mps", "alpha_deg", "pitch_deg",
+                       "delta_e_deg", "throttle", "mass_kg")
+assert len(NOMINAL_LOG_COLUMNS) == N_NOM
