@@ -15,6 +15,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from rich.table import Table
 
 from . import __version__
+from .benchmark import run_benchmark, write_json
 from .config import ConfigError, Scenario, Vehicle, builtin_names, load_scenario
 from .paper import PAPER_SCENARIOS
 from .plots import FigureSpec, Panel, Series, draw, required_scenarios
@@ -193,8 +194,6 @@ def bench(
 ) -> None:
     """Measure the speed of the closed loop, side by side with JSBSim (install the `bench`
     extra for it), and print one table."""
-    from .benchmark import run_benchmark, write_json
-
     with err.status("benchmarking") as status:
         results = run_benchmark(runs, cold=cold,
                                 progress=lambda what: status.update(f"benchmarking: {what}"))
