@@ -164,3 +164,17 @@ def test_a_hard_touchdown_or_one_with_the_gear_up_is_a_failure(vehicle):
     assert hard.status == "ground_contact_after_liftoff"
     gear_up = simulate(_descending(0.5, H_retract_m=0.01))  # retracted from the start
     assert gear_up.status == "ground_contact_after_liftoff"
+
+
+def test_a_touchdown_with_more_lift_than_weight_is_a_skip_not_a_negative_load():
+    """Re-contact at high speed and pitch: the main gear would have to pull the vehicle down,
+    so the lift-off fires at the same instant and no row on the gear carries a negative
+    support load (the runway never holds the vehicle down)."""
+    sc = scenario(_descending(0.5), initial={"V_mps": 125.0, "pitch_deg": 12.0, "H_m": 0.001})
+    r = simulate(sc)
+    names = [e["event"] for e in r.events]
+    k = names.index("ground_contact_after_liftoff")
+    assert names[k + 1] == "liftoff" and r.events[k + 1]["t_s"] == r.events[k]["t_s"]
+    on_gear = r.column("phase") >= 2
+    assert np.all(r.column("P_ml_N")[on_gear] + r.column("P_mr_N")[on_gear] >= 0.0)
+    assert r.status == "time_limit"  # it skips, settles back gently and rolls on

@@ -132,3 +132,99 @@ def test_second_order_specification_inverts_rise_time_and_overshoot(zeta):
     t, y = step(lti([wn**2], [1, 2 * zeta * wn, wn**2]), T=np.linspace(0, 5 * t_r, 20001))
     assert t[np.argmax(y >= 1.0)] == pytest.approx(t_r, rel=1e-3)  # first crossing of 1
     assert 100 * (y.max() - 1) == pytest.approx(sigma, rel=1e-3)
+
+
+# --- the nominal's clocks (docs/model.md §7) -------------------------------------------------
+
+
+def _run(clock="events", **uncertainty):
+    from rlv_takeoff import simulate
+
+    sc = scenario(CLOSED, uncertainty=uncertainty, guidance={"clock": clock})
+    return simulate(sc)
+
+
+def _liftoff_row(r):
+    t_lo = next(e["t_s"] for e in r.events if e["event"] == "liftoff")
+    return t_lo, int(np.searchsorted(r.column("t_s"), t_lo))
+
+
+def test_rotation_starts_when_the_airspeed_reaches_V_R():
+    """A heavy, weak vehicle accelerates more slowly than its nominal: the alpha program leaves the
+    ground attitude at the first control tick with V_air >= V_R, not at the nominal's time."""
+    r = _run(mass=1.1, thrust=0.7)
+    ground = r.column("alpha_ref_deg")[0]
+    i = int(np.argmax(r.column("alpha_ref_deg") > ground + 1e-9))
+    V_R = r.nominal.V_R
+    k = int(np.argmax(r.column("V_air_mps") >= V_R))  # logged every control period
+    assert k <= i <= k + 2  # the tick that sees V_R latches it, the ramp starts from there
+    assert r.column("t_s")[i] > r.nominal.t_rotation + 1.0  # well after the nominal's time
+    # the paper's time clock rotates on the nominal's schedule, whatever the speed
+    rt = _run("time", mass=1.1, thrust=0.7)
+    j = int(np.argmax(rt.column("alpha_ref_deg") > ground + 1e-9))
+    assert abs(rt.column("t_s")[j] - r.nominal.t_rotation) < 0.035
+    assert rt.column("V_air_mps")[j] < V_R - 1.0
+
+
+def _nominal_column(nominal, col, tau):
+    grid = np.arange(nominal.table.shape[1]) * nominal.dt
+    return np.interp(tau, grid, nominal.table[col])
+
+
+def _airborne_ticks(r):
+    """Rows logged at the end of a whole step in the air, and the time of the control tick
+    whose references they carry (the step's start)."""
+    t, h = r.column("t_s"), r.nominal.dt
+    on_grid = np.abs(t / h - np.round(t / h)) < 1e-6
+    rows = on_grid & (r.column("phase") == lay.Phase.AIRBORNE)
+    rows[: int(np.argmax(rows)) + 2] = False  # the lift-off tick itself is off the grid
+    return rows, t[rows] - h
+
+
+def test_time_clock_indexes_the_whole_nominal_by_time():
+    r = _run("time", lift=0.95)
+    rows, tick = _airborne_ticks(r)
+    want = _nominal_column(r.nominal, lay.Nom.H, tick)
+    assert np.allclose(r.column("H_ref_m")[rows], want, atol=1e-9)
+
+
+def test_events_clock_restarts_the_height_reference_at_lift_off_and_keeps_the_speed_one():
+    """Late lift-off (less lift): the height reference is the nominal's climb from our
+    lift-off, the speed reference goes on without a jump (no throttle cut)."""
+    r = _run(lift=0.9)
+    t_lo, i = _liftoff_row(r)
+    assert t_lo > r.nominal.t_liftoff + 1.0
+    rows, tick = _airborne_ticks(r)
+    want = _nominal_column(r.nominal, lay.Nom.H, tick - (t_lo - r.nominal.t_liftoff))
+    assert np.allclose(r.column("H_ref_m")[rows], want, atol=1e-9)
+    assert r.column("H_ref_m")[i] == pytest.approx(0.0, abs=1e-6)
+    V_ref, V = r.column("V_ref_mps"), r.column("V_mps")
+    assert V_ref[i + 1] == pytest.approx(V[i], abs=0.05)  # from our speed: at most a tick's rise
+    assert abs(V_ref[i + 1] - V_ref[i - 1]) < abs(V[i - 1] - V_ref[i - 1]) + 0.05
+    thr = r.column("throttle_cmd")
+    assert thr[i : i + 200].min() > thr[i - 1] - 0.05  # no throttle cut at lift-off
+
+
+def test_a_late_lift_off_raises_alpha_on_the_runway_within_the_tail_margin():
+    r = _run(lift=0.8)
+    assert r.metrics["success"], r.metrics["failure_reason"]
+    p = pack(scenario(CLOSED), load_vehicle(), nominal=r.nominal).p
+    ground = r.column("phase") != lay.Phase.AIRBORNE
+    alpha_lo = _nominal_column(r.nominal, lay.Nom.alpha, r.nominal.t_liftoff)
+    alpha_cmd = np.radians(r.column("alpha_cmd_deg")[ground])
+    assert alpha_cmd.max() > alpha_lo + np.radians(0.5)  # it rose
+    assert alpha_cmd.max() <= p[lay.Par.pitch_runway_max] + 1e-12  # never past the margin
+    margin = scenario(CLOSED).guidance.tail_margin_m
+    assert r.column("tail_clearance_m")[ground].min() > 0.5 * margin
+    # the paper's clock keeps the nominal lift-off attitude: a longer ground roll
+    paper = _run("time", lift=0.8).metrics
+    assert paper["X_liftoff_m"] > r.metrics["X_liftoff_m"] + 300.0
+
+
+def test_the_runway_pitch_limit_leaves_the_tail_margin(setup):
+    p, _ = setup
+    pitch = p[lay.Par.pitch_runway_max]
+    clearance = p[lay.Par.cg_height] - p[lay.Par.tail_arm] * math.sin(pitch)
+    clearance -= p[lay.Par.tail_height] * math.cos(pitch)
+    assert clearance == pytest.approx(scenario(CLOSED).guidance.tail_margin_m, abs=1e-12)
+    assert math.radians(13.0) < pitch < math.radians(16.0)  # between the climb and the strike

@@ -53,6 +53,11 @@ def pair(request):
     return _run(request.param, +1.0), _run(request.param, -1.0)
 
 
+# the guidance's clocks start at the lift-off, which is located to T_EVENT_TOL_S = 1e-9 s: the
+# two runs' round-off can move it by that much, and the references with it
+TOL = 1e-7
+
+
 def test_mirrored_offset_and_wind_give_a_mirrored_run(pair):
     right, left = pair
     assert right.data.shape == left.data.shape
@@ -61,16 +66,16 @@ def test_mirrored_offset_and_wind_give_a_mirrored_run(pair):
     for name in MIRRORED:
         scale = max(1.0, np.abs(right.column(name)).max())
         np.testing.assert_allclose(
-            left.column(name), -right.column(name), rtol=0, atol=1e-9 * scale, err_msg=name
+            left.column(name), -right.column(name), rtol=0, atol=TOL * scale, err_msg=name
         )
     for name in SAME:
         scale = max(1.0, np.abs(right.column(name)).max())
         np.testing.assert_allclose(
-            left.column(name), right.column(name), rtol=0, atol=1e-9 * scale, err_msg=name
+            left.column(name), right.column(name), rtol=0, atol=TOL * scale, err_msg=name
         )
     scale = right.column("P_ml_N").max()
     np.testing.assert_allclose(
-        left.column("P_ml_N"), right.column("P_mr_N"), rtol=0, atol=1e-9 * scale
+        left.column("P_ml_N"), right.column("P_mr_N"), rtol=0, atol=TOL * scale
     )
 
 

@@ -445,7 +445,9 @@ class Guidance(Strict):
     period_s: Pos = 0.1
     speed: ChannelSpec = ChannelSpec(V_mps=(0.0, 120.0), rise_time_s=(20.6, 12.3))
     height: ChannelSpec = ChannelSpec(V_mps=(80.0, 160.0), rise_time_s=(20.6, 12.3))
-    reanchor_at_liftoff: bool = False
+    clock: Literal["events", "time"] = "events"
+    tail_margin_m: NonNeg = 0.25
+    late_alpha_rate_deg_s: Annotated[float, Field(gt=0.0, le=10.0)] = 1.0
     throttle_limits: Annotated[tuple[Unit, Unit], Ordered] = (0.0, 1.0)
     alpha_limits_deg: Annotated[tuple[Angle90, Angle90], Ordered] = (-5.0, 15.0)
 

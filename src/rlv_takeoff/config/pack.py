@@ -53,14 +53,19 @@ def _config_value(root: dict[str, Any], key: str) -> float:
     return float(value)
 
 
-def _tail_geometry(v: Vehicle) -> dict[str, float]:
-    """The CG's height above the runway at H = 0 (the main contact at the ground attitude) and
-    the tail point's height below the CG that puts it on the runway at the strike pitch."""
+def _tail_geometry(v: Vehicle, tail_margin_m: float) -> dict[str, float]:
+    """The CG's height above the runway at H = 0 (the main contact at the ground attitude), the
+    tail point's height below the CG that puts it on the runway at the strike pitch, and the
+    pitch on the main gear that leaves the tail ``tail_margin_m`` above the runway:
+    cg_height - tail_arm sin(pitch) - tail_height cos(pitch) = margin."""
     g = v.gear
     pitch0, strike = g.pitch_ground_deg * RAD, g.pitch_tail_strike_deg * RAD
     cg_height = g.a_m_m * math.sin(pitch0) + g.h_2_m * math.cos(pitch0)
     tail_height = (cg_height - g.tail_arm_m * math.sin(strike)) / math.cos(strike)
-    return {"cg_height": cg_height, "tail_height": tail_height}
+    r = math.hypot(g.tail_arm_m, tail_height)
+    reach = min(1.0, max(-1.0, (cg_height - tail_margin_m) / r))
+    pitch_max = math.asin(reach) - math.atan2(tail_height, g.tail_arm_m)
+    return {"cg_height": cg_height, "tail_height": tail_height, "pitch_runway_max": pitch_max}
 
 
 def _params(
@@ -78,9 +83,11 @@ def _params(
         "ideal_attitude": float(s.control.attitude == "ideal"),
         "pitch_ctrl": lay.Pitch.IMPC if s.control.pitch == "impc" else lay.Pitch.MPC,
         "nom_dt": nominal.dt if nominal else s.control.period_s,
+        "nom_t_rotation": nominal.t_rotation if nominal else 0.0,
         "nom_t_liftoff": nominal.t_liftoff if nominal else 0.0,
+        "clock_events": float(s.guidance.clock == "events"),
         "V_R": nominal.V_R if nominal is not None else s.nominal.V_R_mps or 0.0,
-        **_tail_geometry(v),
+        **_tail_geometry(v, s.guidance.tail_margin_m),
         "zeta_V": second_order(1.0, s.guidance.speed.overshoot_pct)[1],
         "zeta_H": second_order(1.0, s.guidance.height.overshoot_pct)[1],
         **tables,

@@ -10,7 +10,8 @@ from .guidance import (
     anchor_at_liftoff,
     lateral_pid_step,
     nominal_at,
-    nominal_time,
+    nominal_clocks,
+    start_rotation,
     tlc_commands,
     tlc_step,
 )
@@ -24,8 +25,7 @@ from .openloop import open_loop_commands
 def _nominal_program(t, aux, p, c):
     """alpha_cmd of the nominal design: ground attitude until V_R, then the pitch rises at the
     rotation rate to the climb pitch and stays there (alpha = pitch - theta)."""
-    if c[Ctl.t_rotation] < 0.0 and aux[Aux.V] >= p[Par.V_R]:
-        c[Ctl.t_rotation] = t
+    start_rotation(t, aux[Aux.V_air], p, c)
     pitch = p[Par.pitch_ground]
     if c[Ctl.t_rotation] >= 0.0:
         pitch = min(p[Par.pitch_climb], pitch + p[Par.rotation_rate] * (t - c[Ctl.t_rotation]))
@@ -105,15 +105,16 @@ def controller(t, tick, liftoff_now, x, aux, d, p, tab, c, tel, u):
         u[Cmd.throttle_cmd] = p[Par.nom_throttle]
         tau_att = t
     else:
+        start_rotation(t, aux[Aux.V_air], p, c)
         if liftoff_now:
-            anchor_at_liftoff(t, c, p)
+            anchor_at_liftoff(t, aux[Aux.V], tab, c, p)
         n_guid = max(1, int(p[Par.guid_period] / p[Par.control_period] + 0.5))
         guidance_now = tick % n_guid == 0 or liftoff_now
         _lateral(guidance_now, x, aux, p, c, tel, u, airborne)
         if guidance_now:
             tlc_step(t, x, aux[Aux.V], d, p, tab, c, tel)
         alpha_cmd, u[Cmd.throttle_cmd] = tlc_commands(t, d, p, tab, c, tel)
-        _, tau_att = nominal_time(t, c, p, airborne)
+        _, _, tau_att = nominal_clocks(t, c, p, airborne)
     u[Cmd.alpha_cmd] = alpha_cmd
     if liftoff_now:  # off the control grid: no K_F sample across it
         M_F0, E, G = modelled_moments(x, aux, d, p)
@@ -128,8 +129,10 @@ def controller(t, tick, liftoff_now, x, aux, d, p, tab, c, tel, u):
     elif active(p):
         de = elevator_for(0.0, 1.0, M_F0, E, G, p)  # trim: the attitude is given
     else:
+        # on the runway the late-lift-off rise is not in the nominal: no preview past its lift-off
+        tau_preview = tau_att if airborne else min(tau_att, p[Par.nom_t_liftoff])
         acc = mpc_acceleration(
-            alpha_cmd, aux[Aux.alpha], x[State.omega_z], aux[Aux.theta_dot], tab, p, tau_att
+            alpha_cmd, aux[Aux.alpha], x[State.omega_z], aux[Aux.theta_dot], tab, p, tau_preview
         )
         K = c[Ctl.K_F] if int(p[Par.pitch_ctrl]) == Pitch.IMPC else 1.0
         de = elevator_for(acc, K, M_F0, E, G, p)

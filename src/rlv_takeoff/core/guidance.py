@@ -38,23 +38,74 @@ def nominal_at(tab, p, col, tau):
 
 
 @njit
-def nominal_time(t, c, p, airborne):
-    """(tau for the trajectory, tau for the attitude program). After the actual lift-off the
-    nominal is re-anchored (if enabled) so that its lift-off coincides with ours; on the
-    runway the attitude program waits at the nominal lift-off attitude."""
-    if airborne:
-        tau = t - c[Ctl.tau_shift]
-        return tau, tau
-    return t, min(t, p[Par.nom_t_liftoff])
+def nominal_time_at(tab, p, col, value):
+    """The first nominal time at which column ``col`` reaches ``value`` (linear between
+    samples; the end of the nominal if it never does)."""
+    n = int(p[Par.nom_n])
+    off = int(p[Par.nom_off]) + col * n
+    dt = p[Par.nom_dt]
+    if tab[off] >= value:
+        return 0.0
+    for i in range(1, n):
+        v1 = tab[off + i]
+        if v1 >= value:
+            v0 = tab[off + i - 1]
+            return (i - 1 + (value - v0) / (v1 - v0)) * dt
+    return (n - 1) * dt
 
 
 @njit
-def anchor_at_liftoff(t, c, p):
-    """Called once at lift-off: shift the nominal time so the nominal lift-off is now."""
-    if c[Ctl.anchored] == 0:
-        c[Ctl.anchored] = 1.0
-        if p[Par.reanchor] != 0:
-            c[Ctl.tau_shift] = t - p[Par.nom_t_liftoff]
+def nominal_clocks(t, c, p, airborne):
+    """(tau_V, tau_H, tau_att): the nominal times of the speed reference, of the height
+    reference and of the attitude program (docs/model.md §7).
+
+    With ``guidance.clock = "time"`` (the paper) all three are the time since brake release,
+    but the attitude program waits on the runway at the nominal lift-off attitude. With
+    "events" the rotation starts when the airspeed reaches V_R, the height clock restarts at the
+    actual lift-off, and the speed clock continues from the nominal time of our lift-off speed;
+    on the runway tau_att runs on past the nominal lift-off (the late-lift-off part)."""
+    if p[Par.clock_events] == 0:
+        return t, t, (t if airborne else min(t, p[Par.nom_t_liftoff]))
+    if airborne:
+        tau_H = t - c[Ctl.tau_H_shift]
+        return t - c[Ctl.tau_V_shift], tau_H, tau_H
+    t_R = c[Ctl.t_rotation]
+    t_R_nom = p[Par.nom_t_rotation]
+    return t, t, (min(t, t_R_nom) if t_R < 0.0 else t_R_nom + (t - t_R))
+
+
+@njit
+def start_rotation(t, V_air, p, c):
+    """Latch the start of the rotation: the first tick at which the airspeed reaches V_R."""
+    if c[Ctl.t_rotation] < 0.0 and V_air >= p[Par.V_R]:
+        c[Ctl.t_rotation] = t
+
+
+@njit
+def anchor_at_liftoff(t, V, tab, c, p):
+    """Called at every lift-off (a skip after a re-contact too): restart the height clock at
+    the nominal lift-off and set the speed clock where the nominal flies at our speed, so
+    neither reference jumps."""
+    c[Ctl.tau_H_shift] = t - p[Par.nom_t_liftoff]
+    c[Ctl.tau_V_shift] = t - nominal_time_at(tab, p, Nom.V, V)
+
+
+@njit
+def attitude_reference(tau_att, airborne, tab, p, c):
+    """The alpha program at tau_att: the nominal's, plus on the runway, once tau_att is past
+    the nominal lift-off without a lift-off, a rise at late_alpha_rate up to the pitch that
+    leaves the tail margin (alpha = pitch on the runway); after lift-off that extra alpha
+    fades out at the same rate."""
+    t_lo = p[Par.nom_t_liftoff]
+    base = nominal_at(tab, p, Nom.alpha, min(tau_att, t_lo) if not airborne else tau_att)
+    if p[Par.clock_events] == 0:
+        return base
+    rate = p[Par.late_alpha_rate]
+    if not airborne:
+        room = max(0.0, p[Par.pitch_runway_max] - base)
+        c[Ctl.alpha_late] = min(room, rate * max(0.0, tau_att - t_lo))
+        return base + c[Ctl.alpha_late]
+    return base + max(0.0, c[Ctl.alpha_late] - rate * max(0.0, tau_att - t_lo))
 
 
 @njit
@@ -90,23 +141,24 @@ def tlc_gain(p, V, H, H_dot, alpha, thr, m, de, airborne, gear_down, wn_V, wn_H)
 
 @njit
 def update_references(t, d, p, tab, c, tel):
-    """The nominal V, H, H' and alpha at time t into the telemetry ``tel``; returns the
-    nominal time of the trajectory."""
-    tau, tau_att = nominal_time(t, c, p, d[Disc.phase] == Phase.AIRBORNE)
-    tel[Tel.V_ref] = nominal_at(tab, p, Nom.V, tau)
-    tel[Tel.H_ref] = nominal_at(tab, p, Nom.H, tau)
-    tel[Tel.H_dot_ref] = nominal_at(tab, p, Nom.H_dot, tau)
-    tel[Tel.alpha_ref] = nominal_at(tab, p, Nom.alpha, tau_att)
-    return tau
+    """The references V, H, H' and alpha at time t into the telemetry ``tel``; returns the
+    nominal times (tau_V, tau_H) of the trajectory."""
+    airborne = d[Disc.phase] == Phase.AIRBORNE
+    tau_V, tau_H, tau_att = nominal_clocks(t, c, p, airborne)
+    tel[Tel.V_ref] = nominal_at(tab, p, Nom.V, tau_V)
+    tel[Tel.H_ref] = nominal_at(tab, p, Nom.H, tau_H)
+    tel[Tel.H_dot_ref] = nominal_at(tab, p, Nom.H_dot, tau_H)
+    tel[Tel.alpha_ref] = attitude_reference(tau_att, airborne, tab, p, c)
+    return tau_V, tau_H
 
 
 @njit
 def tlc_commands(t, d, p, tab, c, tel):
-    """(alpha_cmd, throttle_cmd) every control period: the nominal at the current time plus
-    the corrections of the last guidance update, saturated. The nominal part follows the
+    """(alpha_cmd, throttle_cmd) every control period: the references at the current time plus
+    the corrections of the last guidance update, saturated. The reference part follows the
     rotation ramp smoothly instead of in 0.1 s stairs."""
-    tau = update_references(t, d, p, tab, c, tel)
-    thr = nominal_at(tab, p, Nom.throttle, tau) + c[Ctl.d_thr]
+    update_references(t, d, p, tab, c, tel)
+    thr = nominal_at(tab, p, Nom.throttle, t) + c[Ctl.d_thr]
     alpha = tel[Tel.alpha_ref] + c[Ctl.d_alpha]
     return (
         min(p[Par.alpha_max], max(p[Par.alpha_min], alpha)),
@@ -118,11 +170,12 @@ def tlc_commands(t, d, p, tab, c, tel):
 def tlc_step(t, x, aux_V, d, p, tab, c, tel):
     """One guidance update (every guid_period, and at lift-off): the corrections d_alpha and
     d_throttle of (13) into the controller memory ``c``, the gain K(t), the natural
-    frequencies and cond(B_a) into the telemetry ``tel``."""
+    frequencies and cond(B_a) into the telemetry ``tel``. The gain is designed at the nominal
+    point of the references' clocks; the throttle and the mass are those of the burn time t."""
     airborne = d[Disc.phase] == Phase.AIRBORNE
-    tau = update_references(t, d, p, tab, c, tel)
+    _, tau_H = update_references(t, d, p, tab, c, tel)
     V_ref, H_ref, Hd_ref = tel[Tel.V_ref], tel[Tel.H_ref], tel[Tel.H_dot_ref]
-    thr_ref = nominal_at(tab, p, Nom.throttle, tau)
+    thr_ref = nominal_at(tab, p, Nom.throttle, t)
     wn_V = schedule(tab, p[Par.wnV_off], p[Par.wnV_n], aux_V)
     wn_H = schedule(tab, p[Par.wnH_off], p[Par.wnH_n], aux_V)
     K, cond = tlc_gain(
@@ -130,10 +183,10 @@ def tlc_step(t, x, aux_V, d, p, tab, c, tel):
         V_ref,
         H_ref,
         Hd_ref,
-        nominal_at(tab, p, Nom.alpha, tau),
+        nominal_at(tab, p, Nom.alpha, tau_H),
         thr_ref,
-        nominal_at(tab, p, Nom.m, tau),
-        nominal_at(tab, p, Nom.delta_e, tau),
+        nominal_at(tab, p, Nom.m, t),
+        nominal_at(tab, p, Nom.delta_e, tau_H),
         airborne,
         d[Disc.gear_down],
         wn_V,

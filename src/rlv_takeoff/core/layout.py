@@ -204,6 +204,7 @@ class Par(Table):
     nom_off = "-", "offset of the nominal table"
     nom_n = "-", "samples per nominal column"
     nom_dt = "s", "sampling period of the nominal"
+    nom_t_rotation = "s", "rotation time of the nominal (its speed reaches V_R)"
     nom_t_liftoff = "s", "lift-off time of the nominal"
     V_R = "m/s", "rotation speed of the nominal program"
     pitch_climb = "rad", "climb pitch of the nominal program", "nominal.pitch_climb_deg"
@@ -216,7 +217,13 @@ class Par(Table):
     wnV_n = "-", "breakpoints of the speed-channel schedule"
     wnH_off = "-", "offset of the height-channel omega_n schedule"
     wnH_n = "-", "breakpoints of the height-channel schedule"
-    reanchor = "-", "1: re-anchor the nominal at lift-off", "guidance.reanchor_at_liftoff"
+    clock_events = "-", "1: the nominal's clocks follow the rotation and the lift-off"
+    late_alpha_rate = (
+        "rad/s",
+        "rise of alpha on the runway once the lift-off is late",
+        "guidance.late_alpha_rate_deg_s",
+    )
+    pitch_runway_max = "rad", "pitch on the main gear that leaves the tail margin"
     thr_min = "-", "throttle command limits", "guidance.throttle_limits[0]"
     thr_max = "-", "throttle command limits", "guidance.throttle_limits[1]"
     alpha_min = "rad", "alpha command limits", "guidance.alpha_limits_deg[0]"
@@ -324,8 +331,9 @@ class Ctl(Table):
     hold_engaged = "-", "1 once the pitch hold has engaged"
     hold_integral = "rad s", "pitch hold integral"
     int_dV = "m", "integral of the speed error"
-    tau_shift = "s", "nominal time shift after re-anchoring"
-    anchored = "-", "1 once the lift-off anchoring was done"
+    tau_H_shift = "s", "shift of the height clock: actual minus nominal lift-off time"
+    tau_V_shift = "s", "shift of the speed clock: the nominal's speed equals ours at lift-off"
+    alpha_late = "rad", "alpha above the program reached on the runway by a late lift-off"
     d_alpha = "rad", "TLC alpha correction"
     d_thr = "-", "TLC throttle correction"
     tlc_violation = "-", "1 once (22)-(23) failed"
@@ -335,7 +343,7 @@ class Ctl(Table):
     prev_MF = "N m", "modelled non-elevator moment at the previous tick"
     prev_uT = "N m", "modelled elevator moment at the previous tick"
     prev_phase = "-", "phase at the previous tick"
-    t_rotation = "s", "start of the nominal rotation (-1: not yet)"
+    t_rotation = "s", "time the airspeed reached V_R: the rotation starts (-1: not yet)"
     int_dY = "m s", "integral of the lateral offset"
     lat_on = "-", "1 once the lateral guidance runs"
     beta_cmd = "rad", "sideslip command"

@@ -67,6 +67,32 @@ def _fire_at_tick(t, x, d, p, g_before, g_after, events, n_ev, aux):
     return n_ev, status
 
 
+LOAD_EVENTS = (Ev.nose_wheel_liftoff, Ev.liftoff)
+
+
+@njit
+def _fire_unloaded(t, x, u, d, p, g, xdot, aux, events, n_ev):
+    """A support load that is already negative in the state just reached (a re-contact with
+    more lift than weight, a tick's re-trim, the initial state) is a lift-off now: no later
+    step would see it cross zero. Fires them in turn (``g`` re-evaluated in each new phase);
+    returns (events recorded, 1 if the vehicle lifted off)."""
+    lifted = 0
+    for _ in range(len(LOAD_EVENTS)):
+        fired = False
+        for j in LOAD_EVENTS:
+            if g[j] < 0.0:
+                n_ev = _log_event(events, n_ev, j, t, x, aux)
+                apply_event(j, x, d, p)
+                event_values(x, u, d, p, g, xdot, aux)
+                if j == Ev.liftoff:
+                    lifted = 1
+                fired = True
+                break
+        if not fired:
+            break
+    return n_ev, lifted
+
+
 @njit
 def _finite(x):
     for v in x:
@@ -127,6 +153,7 @@ def fly(x0, d0, p, tab, log, events):
     controller(t, 0, False, x, aux, d, p, tab, c, tel, u)
     n_ev = _ideal_rotation(t, x, u, d, p, aux, events, n_ev)
     event_values(x, u, d, p, g0, xdot, aux)
+    n_ev, _ = _fire_unloaded(t, x, u, d, p, g0, xdot, aux, events, n_ev)
     record(log, n_log, t, x, u, d, aux, c, tel, p)
     n_log += 1
     for i in range(n_steps):
@@ -144,6 +171,8 @@ def fly(x0, d0, p, tab, log, events):
                 n_ev, status = _fire_at_tick(t, x, d, p, g_try, g0, events, n_ev, aux)
                 if n_ev > fired or status != Status.RUNNING:
                     event_values(x, u, d, p, g0, xdot, aux)  # in the new phase
+                    if status == Status.RUNNING:
+                        n_ev, _ = _fire_unloaded(t, x, u, d, p, g0, xdot, aux, events, n_ev)
                     if n_log >= log.shape[0]:
                         return n_log, n_ev, Status.log_full
                     record(log, n_log, t, x, u, d, aux, c, tel, p)
@@ -175,6 +204,7 @@ def fly(x0, d0, p, tab, log, events):
             t += s_min * h
             h -= s_min * h
             status = Status.RUNNING
+            lifted = s_ev[Ev.liftoff] <= 1.0
             for j in range(N_E):
                 if s_ev[j] <= 1.0 and g1[j] < 0.0:
                     n_ev = _log_event(events, n_ev, j, t, x, aux)
@@ -182,11 +212,10 @@ def fly(x0, d0, p, tab, log, events):
                     if s != Status.RUNNING:
                         status = s
             event_values(x, u, d, p, g0, xdot, aux)
-            if (
-                d[Disc.phase] == Phase.AIRBORNE
-                and s_ev[Ev.liftoff] <= 1.0
-                and status == Status.RUNNING
-            ):
+            if status == Status.RUNNING:
+                n_ev, unloaded = _fire_unloaded(t, x, u, d, p, g0, xdot, aux, events, n_ev)
+                lifted = lifted or unloaded != 0
+            if lifted and d[Disc.phase] == Phase.AIRBORNE and status == Status.RUNNING:
                 controller(t, -1, True, x, aux, d, p, tab, c, tel, u)
                 event_values(x, u, d, p, g0, xdot, aux)
             if n_log >= log.shape[0]:
