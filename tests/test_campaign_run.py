@@ -285,3 +285,17 @@ def test_a_worker_killed_while_it_starts_is_replaced(spec, reference, tmp_path):
     _workers(process)[-1].send_signal(signal.SIGKILL)  # within its warm-up
     assert process.wait(120) == 0, process.stderr.read()
     same(read_table(out), reference[1])
+
+
+@pytest.mark.slow
+def test_the_joint_dispersion_takes_off_in_at_least_299_of_300(tmp_path):
+    """The envelope work's acceptance campaign (issue 12): every truth error and disturbance
+    dispersed at once; the 2,000-case version is measured, not tested (docs/campaigns.md)."""
+    out = tmp_path / "joint"
+    result = runner.invoke(
+        app, ["campaign", "run", "joint-dispersion", "--runs", "300", "--out", str(out)]
+    )
+    assert result.exit_code == 0, result.output
+    table = read_table(out)
+    assert len(table) == 300 and table["lifted_off"].sum() >= 299
+    assert table["success"].sum() >= 299, table.loc[~table["success"], "failure_reason"]

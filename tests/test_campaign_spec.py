@@ -121,7 +121,7 @@ def test_an_unknown_spec_name_suggests_the_built_ins(tmp_path):
 
 
 def test_the_built_in_specs_load_and_are_listed():
-    assert {"paper-dispersion", "lift-envelope"} <= set(builtin_specs())
+    assert {"paper-dispersion", "lift-envelope", "joint-dispersion"} <= set(builtin_specs())
     paper = load_spec("paper-dispersion")
     assert paper.n_cases == 2000 and "wind.crosswind_mps" in paper.keys
     assert load_spec("lift-envelope").n_cases == 90
