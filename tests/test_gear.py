@@ -123,10 +123,17 @@ def test_tail_clearance_is_the_geometry_of_the_tail_point(vehicle):
 
 
 def test_an_over_rotation_just_after_lift_off_is_a_tail_strike():
-    """With a quarter of the pitching moment the vehicle over-rotates just above the runway: the
-    tail point, armed in every phase, strikes (this used to be called a success)."""
+    """With a quarter of the pitching moment, and the controller as it was before the
+    pitch-rate limit and the wider K_F range, the vehicle over-rotates just above the runway:
+    the tail point, armed in every phase, strikes (this used to be called a success)."""
     base, _ = load_scenario("nominal")
-    r = simulate(scenario(base, uncertainty={"pitch_moment": 0.26}))
+    r = simulate(
+        scenario(
+            base,
+            uncertainty={"pitch_moment": 0.26},
+            mpc={"pitch_rate_max_deg_s": 30.0, "K_F_limits": (0.5, 2.0)},
+        )
+    )
     assert r.metrics["failure_reason"] == "tail strike" and r.metrics["lifted_off"]
     assert abs(r.metrics["min_tail_clearance_m"]) < 1e-6
     fine = simulate(base).metrics

@@ -103,3 +103,31 @@ def test_preview_table_equals_the_sum_over_the_horizon():
             for k in range(n)
         )
         assert np.interp(tau, t_grid, table) == pytest.approx(direct, abs=1e-15)
+
+
+def test_the_pitch_rate_limit_cuts_the_demand_only_near_the_limit():
+    from rlv_takeoff.config import load_vehicle, pack
+    from rlv_takeoff.core import layout as lay
+    from rlv_takeoff.core.mpc import rate_limited
+
+    p = pack(scenario(), load_vehicle()).p
+    q = p[lay.Par.pitch_rate_max]
+    assert q == pytest.approx(np.radians(5.0))
+    assert rate_limited(0.05, 0.0, p) == 0.05  # far from the limit: the MPC's own demand
+    assert rate_limited(1.0, q, p) == pytest.approx(0.0, abs=1e-15)  # at it: no more rate
+    assert rate_limited(-1.0, -q, p) == pytest.approx(0.0, abs=1e-15)
+    assert rate_limited(1.0, 1.5 * q, p) < 0.0 < rate_limited(-1.0, -1.5 * q, p)  # back
+
+
+@pytest.mark.parametrize("factor", [0.3, 0.35])
+def test_a_weak_pitching_moment_rotates_at_the_rate_limit_and_takes_off(factor):
+    """With a third of the pitching moment the nose lifts late under full elevator; the
+    closed form then asked for -56 deg of elevator, the pitch rate built to 8.6 deg/s and the
+    tail struck. Now the rate stays near its 5 deg/s limit and the tail clears."""
+    base, _ = load_scenario("nominal")
+    r = simulate(scenario(base, uncertainty={"pitch_moment": factor}))
+    assert r.metrics["success"], r.metrics["failure_reason"]
+    assert r.column("omega_z_deg_s").max() < 1.25 * 5.0
+    assert r.metrics["min_tail_clearance_m"] > 0.3
+    K_F = r.column("K_F_hat")
+    assert K_F.min() < 0.5  # the estimate goes below the paper's clamp, as the truth does

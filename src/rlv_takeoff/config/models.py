@@ -458,8 +458,9 @@ class MPC(Strict):
     horizon_steps: Annotated[int, Field(ge=1, le=1000)] = 100
     Q: Pos = 100.0
     K_F_tau_s: Pos = 0.2
-    K_F_limits: Annotated[tuple[Pos, Pos], Ordered] = (0.5, 2.0)
+    K_F_limits: Annotated[tuple[Pos, Pos], Ordered] = (0.2, 3.0)
     K_F_min_delta_e_deg: NonNeg = 0.5
+    pitch_rate_max_deg_s: Annotated[float, Field(gt=0.0, le=30.0)] = 5.0
 
 
 class Run(Strict):

@@ -17,7 +17,14 @@ from .guidance import (
 )
 from .ideal import ROTATION_TOL, active, elevator
 from .layout import Aux, Cmd, Ctl, Disc, Mode, Nom, Par, Phase, Pitch, State, Tel
-from .mpc import elevator_for, lateral_mpc, modelled_moments, mpc_acceleration, update_K_F
+from .mpc import (
+    elevator_for,
+    lateral_mpc,
+    modelled_moments,
+    mpc_acceleration,
+    rate_limited,
+    update_K_F,
+)
 from .openloop import open_loop_commands
 
 
@@ -134,6 +141,8 @@ def controller(t, tick, liftoff_now, x, aux, d, p, tab, c, tel, u):
         acc = mpc_acceleration(
             alpha_cmd, aux[Aux.alpha], x[State.omega_z], aux[Aux.theta_dot], tab, p, tau_preview
         )
+        if phase != Phase.THREE_WHEEL:  # on three wheels the demand must grow to lift the nose
+            acc = rate_limited(acc, x[State.omega_z], p)
         K = c[Ctl.K_F] if int(p[Par.pitch_ctrl]) == Pitch.IMPC else 1.0
         de = elevator_for(acc, K, M_F0, E, G, p)
     u[Cmd.delta_e_cmd] = de

@@ -232,6 +232,7 @@ class Par(Table):
     mpc_preview_off = "-", "offset of the tabulated MPC reference preview"
     mpc_sum_g = "-", "sum of the MPC first row"
     mpc_sum_gk = "-", "first moment of the MPC first row"
+    pitch_rate_max = "rad/s", "pitch-rate limit of the pitch MPC", "mpc.pitch_rate_max_deg_s"
     kf_tau = "s", "IMPC estimate filter time constant", "mpc.K_F_tau_s"
     kf_min = "-", "IMPC estimate limits", "mpc.K_F_limits[0]"
     kf_max = "-", "IMPC estimate limits", "mpc.K_F_limits[1]"

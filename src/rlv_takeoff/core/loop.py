@@ -218,7 +218,8 @@ def fly(x0, d0, p, tab, log, events):
             if lifted and d[Disc.phase] == Phase.AIRBORNE and status == Status.RUNNING:
                 controller(t, -1, True, x, aux, d, p, tab, c, tel, u)
                 event_values(x, u, d, p, g0, xdot, aux)
-            if n_log >= log.shape[0]:
+            # a full event record would drop the next event (a lift-off among them)
+            if n_log >= log.shape[0] or n_ev >= events.shape[0]:
                 return n_log, n_ev, Status.log_full
             record(log, n_log, t, x, u, d, aux, c, tel, p)
             n_log += 1

@@ -21,13 +21,24 @@ from .plant_model import pitch_moments
 
 
 @njit
+def rate_limited(acc, omega_z, p):
+    """The pitch-rate limit while the pitch is free: the acceleration asked is cut so that the
+    pitch rate reaches +-pitch_rate_max within the elevator's own lag and does not pass it.
+    A weak elevator then meets a command far ahead (a nose wheel that lifted late) at the
+    limit rate, not with a rate it cannot stop in time; a slower approach would cut the
+    elevator that just lifted the nose and drop it back."""
+    q, tau = p[Par.pitch_rate_max], p[Par.de_tau]
+    return min((q - omega_z) / tau, max((-q - omega_z) / tau, acc))
+
+
+@njit
 def mpc_acceleration(alpha_cmd, alpha, omega_z, theta_dot, tab, p, tau_att):
     """First move (29) of the closed form (28): u = g . (y_c - y0) [rad/s^2].
 
     y0[k] = alpha + (k+1) h (omega_z - theta'); y_c[k] = alpha_cmd + alpha_nom(tau + (k+1) h)
     - alpha_nom(tau). The first two terms collapse onto the precomputed sums of g; the preview
     term g . (alpha_nom(tau + (k+1) h) - alpha_nom(tau)) depends on tau alone and is tabulated
-    on the nominal's grid (``design.mpc_preview``), exact between samples since both are
+    on the nominal's grid (``gains.mpc_preview``), exact between samples since both are
     linear in them."""
     h = p[Par.control_period]
     u = p[Par.mpc_sum_g] * (alpha_cmd - alpha) - p[Par.mpc_sum_gk] * h * (omega_z - theta_dot)
@@ -64,8 +75,9 @@ def update_K_F(x, aux, d, p, c, de):
     """IMPC estimate (31), docs/model.md §8: K_F = (J_z d(omega_z)/h - M_F) / u_T over the last
     control step, with M_F the modelled non-elevator moment and u_T the modelled elevator moment
     of the actual (lagged) deflection, both averaged over the step. Used only while pitch is
-    free, skipping steps that cross a phase change or carry too little elevator; the raw value
-    is clamped and first-order filtered. ``de`` is the elevator deflection acting [rad]."""
+    free, skipping steps that cross a phase change, carry too little elevator or end with it
+    at its limit; the raw value is clamped and first-order filtered. ``de`` is the elevator
+    deflection acting [rad]."""
     M_F0, E, G = modelled_moments(x, aux, d, p)
     M_F = M_F0 + G * de
     u_T = E * de
@@ -75,7 +87,8 @@ def update_K_F(x, aux, d, p, c, de):
     if free and c[Ctl.prev_ok] != 0 and c[Ctl.prev_phase] == phase:
         uT = 0.5 * (u_T + c[Ctl.prev_uT])
         MF = 0.5 * (M_F + c[Ctl.prev_MF])
-        if abs(de) > p[Par.kf_u_min] and abs(uT) > 0.0:
+        # anti-windup: an elevator at its limit says nothing of the factor that was asked
+        if p[Par.kf_u_min] < abs(de) < p[Par.de_max] - 1e-9 and abs(uT) > 0.0:
             raw = (p[Par.J_z] * (x[State.omega_z] - c[Ctl.prev_omega_z]) / h - MF) / uT
             raw = min(p[Par.kf_max], max(p[Par.kf_min], raw))
             c[Ctl.K_F] += min(1.0, h / p[Par.kf_tau]) * (raw - c[Ctl.K_F])
