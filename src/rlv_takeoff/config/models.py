@@ -485,6 +485,7 @@ class Lateral(Strict):
     k2_deg_per_mps: NonNeg = 1.5
     k3_deg_per_m_s: NonNeg = 0.02
     beta_max_deg: Annotated[float, Field(gt=0.0, le=30.0)] = 3.0
+    rudder_margin: Annotated[float, Field(gt=0.0, le=1.0)] = 0.5
     Q: Pos = 100.0
     K_beta: float = 0.3
     V1_mps: NonNeg = 20.0

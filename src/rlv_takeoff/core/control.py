@@ -36,7 +36,7 @@ def _nominal_program(t, aux, p, c):
 def _lateral(guidance_now, x, aux, p, c, tel, u, airborne):
     """Lateral guidance every guidance period, lateral MPC and allocation every control tick."""
     if guidance_now:
-        lateral_pid_step(x[State.Y], x[State.v_zg], aux[Aux.V], p, c)
+        lateral_pid_step(x[State.Y], x[State.v_zg], aux, p, c, tel, airborne)
     u[Cmd.beta_cmd] = c[Ctl.beta_cmd]
     if active(p):
         return

@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from .._jit import njit
-from .layout import Ctl, Disc, Nom, Par, Phase, State, Tel
+from .layout import Aux, Ctl, Disc, Nom, Par, Phase, State, Tel
 from .openloop import schedule
 from .plant_model import point_mass
 
@@ -168,18 +168,51 @@ def tlc_step(t, x, aux_V, d, p, tab, c, tel):
 
 
 @njit
-def lateral_pid_step(y, y_dot, V, p, c):
-    """Lateral guidance (24): beta_c = k1 dY + k2 dY' + k3 int dY from the runway centreline,
-    switched on (and latched) once V reaches lat_V_on; saturated at beta_max, with the integral
-    frozen while the command is pinned in its direction (anti-windup). beta_c > 0 puts the
-    nose left of the velocity, so the tyres and the side force steer the path left."""
+def sideslip_band(q_bar, beta_w, P_n, P_main, airborne, p):
+    """(beta_eq, lo, hi) of the sideslip the yaw channel tracks (against the ground track on the
+    runway, the air in flight; beta_w is the air sideslip less the tracked one, 0 airborne).
+
+    beta_eq is the crab at which the tyres hold the aerodynamic side force (docs/model.md §9):
+    C_s P beta_eq = q S C_Z^beta (beta_eq + beta_w), P all the gear's load. [lo, hi] is where
+    the rudder, with rudder_margin of its moment, holds the yaw moment of the crab: the main
+    tyres' a_m C_s P_main beta and the weathervane's q S b m_y^beta (beta + beta_w); the paper's
+    +-beta_max is always in it (the nose wheel holds it at low speed), and on the runway the
+    tyres' saturation bounds it."""
+    qS = q_bar * p[Par.S]
+    K_z = -qS * p[Par.CZ_beta]  # side force per radian of air sideslip
+    K_a = -qS * p[Par.b] * p[Par.Cmy_beta]  # weathervane moment per radian
+    K_t = p[Par.C_s] * p[Par.a_m] * P_main  # main tyres' restoring moment per radian of crab
+    grip = p[Par.C_s] * (P_n + P_main) + K_z
+    beta_eq = -K_z * beta_w / grip if grip > 0.0 else 0.0
+    M_r = p[Par.rudder_margin] * qS * p[Par.b] * abs(p[Par.Cmy_delta_r]) * p[Par.dr_max]
+    K = K_t + K_a
+    centre, half = (-K_a * beta_w / K, M_r / K) if K > 0.0 else (0.0, 0.0)
+    lo = min(-p[Par.beta_max], centre - half)
+    hi = max(p[Par.beta_max], centre + half)
+    if not airborne and p[Par.C_s] > 0.0:
+        slip_max = p[Par.side_max] / p[Par.C_s]
+        lo, hi = max(lo, -slip_max), min(hi, slip_max)
+    return beta_eq, lo, hi
+
+
+@njit
+def lateral_pid_step(y, y_dot, aux, p, c, tel, airborne):
+    """Lateral guidance (24) with a crab feedforward: beta_c = beta_eq + k1 dY + k2 dY'
+    + k3 int dY from the runway centreline, switched on (and latched) once V reaches lat_V_on;
+    held in the band of ``sideslip_band``, with the integral frozen while the command is pinned
+    in its direction (anti-windup). beta_c > 0 puts the nose left of the velocity, so the tyres
+    and the side force steer the path left."""
+    beta_w = 0.0 if airborne else aux[Aux.beta] - aux[Aux.beta_g]
+    beta_eq, lo, hi = sideslip_band(
+        aux[Aux.q_bar], beta_w, aux[Aux.P_n], aux[Aux.P_ml] + aux[Aux.P_mr], airborne, p
+    )
+    tel[Tel.beta_lo], tel[Tel.beta_hi] = lo, hi
     if c[Ctl.lat_on] == 0:
-        if V < p[Par.lat_V_on]:
+        if aux[Aux.V] < p[Par.lat_V_on]:
             c[Ctl.beta_cmd] = 0.0
             return
         c[Ctl.lat_on] = 1.0
-    raw = p[Par.lat_k1] * y + p[Par.lat_k2] * y_dot + p[Par.lat_k3] * c[Ctl.int_dY]
-    lim = p[Par.beta_max]
-    if not ((raw >= lim and y > 0.0) or (raw <= -lim and y < 0.0)):
+    raw = beta_eq + p[Par.lat_k1] * y + p[Par.lat_k2] * y_dot + p[Par.lat_k3] * c[Ctl.int_dY]
+    if not ((raw >= hi and y > 0.0) or (raw <= lo and y < 0.0)):
         c[Ctl.int_dY] += y * p[Par.guid_period]
-    c[Ctl.beta_cmd] = min(lim, max(-lim, raw))
+    c[Ctl.beta_cmd] = min(hi, max(lo, raw))
