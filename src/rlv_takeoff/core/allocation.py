@@ -1,9 +1,9 @@
 """Allocation of the lateral moment demands (32), (39) to the nose wheel, the rudder and the
 ailerons, continuous in the speed (docs/model.md §9): k_l = 1 below V1, (V2 - V)/(V2 - V1)
 between, 0 above V2. The nose wheel gets k_l M_y and the rudder the rest; once the nose wheel
-carries no load it has no authority and the rudder takes it all. On the runway the main-gear
-loads hold the roll; airborne the ailerons do, solved together with the rudder for their cross
-terms."""
+carries no load it has no authority and the rudder takes it all. On the runway the ailerons
+take the same share 1 - k_l of evening out the main-gear loads (the wing into the wind);
+airborne they hold the roll, solved together with the rudder for their cross terms."""
 
 from .._jit import njit
 from .aero import forces_moments
@@ -76,6 +76,16 @@ def allocate(acc_yaw, acc_roll, x, aux, p, airborne):
     )
     My_c -= My_gear
     k_l = nose_wheel_share(aux[Aux.V], p) if abs(E_nw) > MIN_EFFECTIVENESS else 0.0
+    # the ailerons take the surfaces' share 1 - k_l of the roll moment the main legs hold
+    # unevenly (the loads answer the aileron at once, so this is the balance, not a loop):
+    # in a crosswind the dihedral and the tyres' side force load the downwind leg and the
+    # ailerons push the upwind wing down, so both legs keep load and little roll moment is
+    # released at lift-off; at low speed, where they can do nothing, they stay neutral
+    Mx_c = (1.0 - k_l) * (
+        E_ax * x[State.delta_a] + 0.5 * p[Par.b_w] * (aux[Aux.P_ml] - aux[Aux.P_mr])
+    )
+    d_a = _clip(Mx_c / E_ax, p[Par.da_max]) if abs(E_ax) > MIN_EFFECTIVENESS else 0.0
+    My_c -= E_ay * d_a
     d_nw = k_l * My_c / E_nw if k_l > 0.0 else 0.0
     d_r = (1.0 - k_l) * My_c / E_ry if abs(E_ry) > MIN_EFFECTIVENESS else 0.0
-    return _clip(d_nw, p[Par.dnw_max]), _clip(d_r, p[Par.dr_max]), 0.0, k_l, My_c, 0.0
+    return _clip(d_nw, p[Par.dnw_max]), _clip(d_r, p[Par.dr_max]), d_a, k_l, My_c, Mx_c
