@@ -9,7 +9,10 @@ import pytest
 from helpers import evaluate, scenario
 from rlv_takeoff import load_scenario, simulate
 from rlv_takeoff.core import layout as lay
+from rlv_takeoff.core.aero import forces_moments
 from rlv_takeoff.core.allocation import allocate, nose_wheel_share
+from rlv_takeoff.core.gear import yaw_moment_at_loads
+from rlv_takeoff.core.guidance import sideslip_band
 from rlv_takeoff.core.mpc import lateral_mpc
 from rlv_takeoff.gains import mpc_prediction_matrix
 
@@ -47,7 +50,8 @@ def _ground_state(V):
 def test_yaw_moment_goes_to_nose_wheel_and_rudder_by_speed(V, nose, rudder):
     packed, aux = _ground_state(V)
     d_nw, d_r, d_a, k_l, M_yc, _ = allocate(0.01, 0.0, packed.x0, aux, packed.p, False)
-    assert (d_nw != 0.0) == nose and (d_r != 0.0) == rudder and d_a == 0.0
+    assert (d_nw != 0.0) == nose and (d_r != 0.0) == rudder
+    assert abs(d_a) < 1e-9  # the main legs carry equal loads: nothing for the ailerons
     assert k_l == nose_wheel_share(V, packed.p)
     assert M_yc == pytest.approx(packed.p[lay.Par.J_y] * 0.01, rel=1e-6)  # nothing else acts
     assert d_nw < 0.0 if nose else True  # nose-left demand: steer the nose wheel left
@@ -220,3 +224,134 @@ def test_leaving_the_runway_fails_the_run():
     assert r.status == "runway_excursion"
     assert not r.metrics["success"] and r.metrics["failure_reason"] == "runway excursion"
     assert abs(r.column("Y_m")[-1]) == pytest.approx(18.3, abs=1e-6)
+
+
+# a steady crosswind from brake release, either sign: the paper's law (24) with its fixed
+# 3 deg limit leaves the runway from 9.3 m/s (docs/model.md §9)
+STEADY_MPS = 15.0
+
+
+@pytest.fixture(scope="module")
+def steady():
+    base, _ = load_scenario("nominal")
+    return {
+        sign: simulate(
+            scenario(base, wind={"crosswind_mps": sign * STEADY_MPS, "crosswind_onset_H_m": 0.0})
+        )
+        for sign in (1.0, -1.0)
+    }
+
+
+@pytest.mark.parametrize("sign", [1.0, -1.0])
+def test_steady_crosswind_from_brake_release_stays_near_the_centreline(steady, sign):
+    """The crab feedforward holds the side force as the tyres unload: the ground track stays
+    within the 2 m the paper's largest lateral case starts from, a ninth of the 18.3 m the
+    runway leaves (45 m less the 8.4 m track), and the wings within the 2 deg of the
+    re-contact rule."""
+    r = steady[sign]
+    m = r.metrics
+    assert m["success"], m["failure_reason"]
+    assert m["max_abs_Y_ground_m"] < 2.0
+    assert m["max_abs_roll_deg"] < 2.0
+    # neither main leg is asked for a tension beyond 0.1 % of the weight (docs/model.md §4)
+    assert m["min_main_leg_load_N"] > -1e-3 * r.vehicle.mass.m_kg * 9.8
+
+
+def test_ailerons_put_the_upwind_wing_down_and_the_runs_mirror(steady):
+    """Wind blowing to the right comes from the left: on the runway, wherever the ailerons
+    have a share (V > V1), their roll moment pushes the left wing down (negative roll), and
+    the mirrored wind gives the mirrored run."""
+    V1 = steady[1.0].scenario.lateral.V1_mps
+    Cmx_da = steady[1.0].vehicle.aero.Cmx_delta_a
+    for sign, r in steady.items():
+        acting = (r.column("phase") > 1.5) & (r.column("V_mps") > V1 + 0.5)
+        assert acting.sum() > 1000
+        moment = Cmx_da * r.column("delta_a_deg")[acting]
+        assert np.all(np.sign(moment) == -sign)
+        assert np.abs(r.column("delta_a_deg")[acting]).max() > 5.0
+    right, left = steady[1.0], steady[-1.0]
+    assert right.data.shape == left.data.shape
+    for name in ("Y_m", "roll_deg", "yaw_deg", "delta_a_deg", "delta_r_deg", "beta_cmd_deg"):
+        scale = max(1.0, np.abs(right.column(name)).max())
+        np.testing.assert_allclose(
+            left.column(name), -right.column(name), rtol=0, atol=1e-6 * scale, err_msg=name
+        )
+    np.testing.assert_allclose(
+        left.column("P_ml_N"), right.column("P_mr_N"), rtol=0, atol=1e-6 * 2e6
+    )
+
+
+def test_surfaces_keep_to_their_limits_and_the_command_to_its_band(steady):
+    """The command stays in the logged band, the rudder within the share of its authority the
+    band may ask for (rudder_margin), aileron and nose wheel within their limits."""
+    for r in steady.values():
+        beta = r.column("beta_cmd_deg")
+        assert np.all(beta >= r.column("beta_cmd_min_deg") - 1e-12)
+        assert np.all(beta <= r.column("beta_cmd_max_deg") + 1e-12)
+        assert np.abs(beta).max() > r.scenario.lateral.beta_max_deg + 1.0  # the band is used
+        act = r.vehicle.actuators
+        margin = r.scenario.lateral.rudder_margin
+        assert np.abs(r.column("delta_r_deg")).max() < margin * act.rudder.max_deg
+        assert np.abs(r.column("delta_a_deg")).max() <= act.aileron.max_deg + 1e-9
+        assert np.abs(r.column("delta_nw_deg")).max() <= act.nose_wheel.max_deg + 1e-9
+
+
+def _yaw_moment_to_hold(p, q_bar, beta_w, P_main, crab):
+    """Aerodynamic (no surfaces) plus main-tyre yaw moment at a crab against the ground track
+    on two wheels, from the full models, and the rudder's moment at full deflection."""
+    rho = 1.225
+    V = math.sqrt(2.0 * q_bar / rho)
+    beta = crab + beta_w
+    aero = forces_moments(p, rho, V, 0.05, beta, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0)[4]
+    full = forces_moments(
+        p, rho, V, 0.05, beta, 0.0, 0.0, 0.0, 0.0, p[lay.Par.dr_max], 0.0, 1.0, 1.0
+    )[4]
+    ub, wb = V * math.cos(crab), V * math.sin(crab)
+    tyres = yaw_moment_at_loads(p, 0.0, 0.5 * P_main, 0.5 * P_main, ub, 0.0, wb, 0.0, 0.0, 0.0)[0]
+    return aero + tyres, abs(full - aero)
+
+
+@pytest.mark.parametrize("beta_w_deg", [-8.0, 0.0, 8.0])
+@pytest.mark.parametrize("P_main", [3e5, 1.5e6])
+def test_sideslip_band_widens_with_q_bar_within_what_the_rudder_holds(beta_w_deg, P_main):
+    """At given loads and wind, the band widens with q_bar, and wherever it reaches beyond the
+    paper's +-beta_max its edges ask the rudder for at most rudder_margin of its moment."""
+    p = _p()
+    beta_w = math.radians(beta_w_deg)
+    margin, floor = p[lay.Par.rudder_margin], p[lay.Par.beta_max]
+    q = np.linspace(500.0, 12000.0, 24)
+    bands = np.array([sideslip_band(qb, beta_w, 0.0, P_main, False, p)[1:] for qb in q])
+    width = bands[:, 1] - bands[:, 0]
+    assert np.all(np.diff(width) >= -1e-12)
+    assert width[-1] > width[0] + math.radians(1.0)
+    for qb, (lo, hi) in zip(q, bands, strict=True):
+        for edge in (lo, hi):
+            if abs(edge) > floor + 1e-9 and abs(edge) < p[lay.Par.side_max] / p[lay.Par.C_s]:
+                needed, rudder = _yaw_moment_to_hold(p, qb, beta_w, P_main, edge)
+                assert abs(needed) <= 1.01 * margin * rudder < rudder
+
+
+def test_sideslip_band_in_the_air_is_what_the_rudder_holds_against_the_weathervane():
+    p = _p()
+    ratio = abs(p[lay.Par.Cmy_delta_r] / p[lay.Par.Cmy_beta])
+    for qb in (2e3, 8e3, 2e4):
+        beta_eq, lo, hi = sideslip_band(qb, 0.0, 0.0, 0.0, True, p)
+        assert beta_eq == 0.0
+        assert hi == pytest.approx(p[lay.Par.rudder_margin] * ratio * p[lay.Par.dr_max])
+        assert lo == -hi
+
+
+@pytest.mark.parametrize("P", [3e5, 1.5e6])
+def test_crab_feedforward_balances_the_side_force_with_the_tyres(P):
+    """At beta_eq the tyres' side force (the model's, all wheels at that slip) cancels the
+    aerodynamic side force at the air sideslip beta_eq + beta_w; with no load it is the whole
+    wind angle, so the air sideslip is zero at lift-off."""
+    p = _p()
+    qS = 6000.0 * p[lay.Par.S]
+    beta_w = math.radians(-8.0)
+    beta_eq = sideslip_band(6000.0, beta_w, 0.2 * P, 0.8 * P, False, p)[0]
+    assert beta_eq > 0.0  # wind from the left (negative beta_w): nose left, into the wind
+    tyres = -p[lay.Par.C_s] * beta_eq * P
+    aero = qS * p[lay.Par.CZ_beta] * (beta_eq + beta_w)
+    assert tyres + aero == pytest.approx(0.0, abs=1e-6 * abs(aero))
+    assert sideslip_band(6000.0, beta_w, 0.0, 0.0, False, p)[0] == pytest.approx(-beta_w)
