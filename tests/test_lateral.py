@@ -1,5 +1,6 @@
 """Lateral-heading guidance and control (24), (32)-(39): allocation, roll balance, symmetry,
-the coupled MPC, and the paper's lateral cases (Fig. 13-16)."""
+the coupled MPC, the paper's lateral cases (Fig. 13-16) and the crosswind law of
+docs/model.md §9 (crab feedforward, the sideslip band on q_bar, ailerons on the runway)."""
 
 import math
 
