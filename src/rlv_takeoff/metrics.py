@@ -159,5 +159,6 @@ def tracking_metrics(col: dict[str, np.ndarray]) -> dict[str, Any]:
             (col["alpha_cmd_deg"] - col["alpha_ref_deg"])[air]
         ),
         "max_abs_delta_e_deg": _max_abs(col["delta_e_deg"]),
+        "max_abs_delta_r_deg": _max_abs(col["delta_r_deg"]),
         "max_cond_B_a": _max(col["cond_B_a"][air]),
     }
