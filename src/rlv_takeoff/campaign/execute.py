@@ -21,7 +21,7 @@ from typing import Any
 from threadpoolctl import threadpool_limits
 
 from .._jit import core_digest
-from ..config import ConfigError, Scenario, override
+from ..config import ConfigError, Scenario, load_vehicle, override
 from ..simulate import simulate
 
 GRACE_S = 0.5  # a case still running this long past its limit is stopped by the parent
@@ -110,6 +110,14 @@ def row(
 def timeout(job: Job) -> dict[str, Any]:
     """The metrics of a case past the time limit."""
     return outcome_row(TIMEOUT, f"ran past the time limit of {job.time_limit_s:g} s")
+
+
+def job_scenario(scenario: Scenario) -> dict[str, Any]:
+    """``scenario`` as the JSON tables a worker rebuilds it from (``base_of``), its vehicle
+    written out, so that it runs the same in any folder and on any machine."""
+    tables = scenario.model_dump(mode="json", exclude_none=True)
+    vehicle = load_vehicle(scenario.vehicle).model_dump(mode="json")
+    return {**tables, "vehicle": {"base": "default", **vehicle}}
 
 
 @lru_cache(maxsize=4)

@@ -29,8 +29,7 @@ from scipy import stats
 
 from ..config import ConfigError, Scenario, load_scenario, override, validate_scenario
 from ..config.errors import describe
-from ..config.load import load_vehicle
-from .execute import nest
+from .execute import job_scenario, nest
 from .store import METRIC_COLUMNS, SPEC_FILE, TEXT_METRICS, read_document
 
 SPECS_PACKAGE = "rlv_takeoff.campaign.specs"
@@ -343,9 +342,7 @@ def resolve(spec: CampaignSpec, origin: str = "campaign", folder: Path | None = 
         scenario = validate_scenario(override(scenario, **spec.scenario))[0]
     except ConfigError as exc:
         raise ConfigError(f"{origin}: base: {exc}") from None
-    tables = scenario.model_dump(mode="json", exclude_none=True)
-    vehicle = load_vehicle(scenario.vehicle).model_dump(mode="json")
-    campaign = Campaign(spec, {**tables, "vehicle": {"base": "default", **vehicle}}, origin)
+    campaign = Campaign(spec, job_scenario(scenario), origin)
     for key, values in _probes(spec):
         for value in values:
             try:
