@@ -31,9 +31,13 @@ if TYPE_CHECKING:
 
 TOOL = "rlv-takeoff"
 MANIFEST = "manifest.json"
-KINDS = ("run", "reproduce")
+KINDS = ("run", "reproduce", "envelope")
 # what `plot` adds to a folder of each kind, beside the files its manifest lists
-PLOT_FILES = {"run": ("overview.png",), "reproduce": ("report.html", "figures/*.png")}
+PLOT_FILES = {
+    "run": ("overview.png",),
+    "reproduce": ("report.html", "figures/*.png"),
+    "envelope": (),
+}
 # what a folder holds whose manifest lists no files (versions before the list, or before
 # manifests): a run folder these files, a reproduce folder run folders named by the paper's
 # scenarios, report.html and figures/
@@ -48,6 +52,7 @@ _OLD_FILES = {
         "nominal.csv",
     ),
     "reproduce": (),
+    "envelope": (),  # every envelope folder has its list
 }
 _OLD_RUN = _OLD_FILES["run"][:3]  # what every run folder holds
 # what a campaign folder (campaign/store.py) holds: its files, and run folders of kept cases
@@ -126,7 +131,7 @@ def _unaccounted(folder: Path, kind: str, manifest: dict[str, Any] | None) -> li
                     found.append(name)
             elif any(fnmatchcase(name, r) for r in runs) and (
                 sub_kind := _kind(entry, sub := _manifest(entry))
-            ) in ("run", "campaign"):
+            ) in ("run", "campaign", "envelope"):
                 found.extend(f"{name}/{p}" for p in _unaccounted(entry, sub_kind, sub))
             elif any(p.startswith(f"{name}/") for p in (*patterns, *runs)):
                 walk(entry, f"{name}/")
@@ -199,8 +204,8 @@ def _refusal(out: Path, kind: str, force: bool) -> str | None:
 
 
 def check_output(out: Path | str, *, kind: str = "run", force: bool = False) -> None:
-    """Raise OutputPathError unless ``out`` may be written as a ``kind`` folder ("run" or
-    "reproduce"): it does not exist, or is an empty folder or a results folder this tool wrote
+    """Raise OutputPathError unless ``out`` may be written as a ``kind`` folder (one of
+    ``KINDS``): it does not exist, or is an empty folder or a results folder this tool wrote
     that holds nothing else (one of the other kind, or of an older version without manifest,
     only with ``force``); a folder can be made in its parent, and it holds no current folder."""
     try:
@@ -248,7 +253,7 @@ def _inventory(stage: Path) -> dict[str, list[str]]:
 @contextmanager
 def staged(out: Path | str, kind: str, *, force: bool = False) -> Iterator[Path]:
     """A new hidden folder beside ``out`` to fill; when the block ends it gets the manifest
-    (``kind``: "run" or "reproduce", and the list of what the block wrote) and takes the place
+    (``kind``: one of ``KINDS``, and the list of what the block wrote) and takes the place
     of ``out``, which is checked before and again at the swap (``check_output``). If the block
     raises or is interrupted, the staging folder is removed and ``out`` is left as it was."""
     out = Path(out)
