@@ -6,16 +6,18 @@ from __future__ import annotations
 import base64
 import html
 import json
+from collections.abc import Sequence
 from pathlib import Path
 
 from . import __version__
 from .config import builtin_names, load_scenario
 from .config.load import default_vehicle_text
 from .paper import CLAIMS, DEVIATIONS, PAPER_CITATION, PAPER_SCENARIOS, finding, unsuccessful
-from .plots import FIGURES
+from .plots import ENVELOPE_FIGURES, FIGURES
 from .results import RunResults
 
 DISPERSION = "paper-dispersion"  # the campaign folder of a reproduce output (reproduce.py)
+ENVELOPE = "envelope"  # the envelope folder of a reproduce output (reproduce.py)
 
 SUMMARY_KEYS = (
     ("success", "success"),
@@ -97,6 +99,8 @@ def write_report(runs: dict[str, RunResults], figures: dict[int, Path], out: Pat
             "<h2>Beyond the paper: a Monte Carlo campaign</h2>",
             report_section(out / DISPERSION),
         ]
+    if (out / ENVELOPE).is_dir():
+        parts += ["<h2>Beyond the paper: the envelope</h2>", envelope_section(out / ENVELOPE)]
     parts += ["<h2>Deviations from the paper</h2><ul>"]
     parts += [f"<li>{html.escape(d)}</li>" for d in DEVIATIONS]
     parts += [
@@ -149,12 +153,46 @@ def banner(runs: dict[str, RunResults]) -> list[str]:
 
 
 def _table(runs: dict[str, RunResults]) -> str:
-    head = "".join(f"<th>{html.escape(label)}</th>" for _, label in SUMMARY_KEYS)
-    rows = "".join(
-        "<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>"
-        for row in summary_rows(runs)
+    return html_table(["scenario", *(label for _, label in SUMMARY_KEYS)], summary_rows(runs))
+
+
+def html_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
+    """Text cells under ``header`` as an HTML table."""
+    head = "".join(f"<th>{html.escape(label)}</th>" for label in header)
+    body = "".join(
+        "<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>" for row in rows
     )
-    return f"<table><tr><th>scenario</th>{head}</tr>{rows}</table>"
+    return f"<table><tr>{head}</tr>{body}</table>"
+
+
+def envelope_section(folder: Path) -> str:
+    """The envelope folder ``folder`` as an HTML fragment: what it sweeps, its findings, the
+    verdict of every row and its figures, all from the folder's files."""
+    from .envelope import (  # here: envelope.py imports this module
+        BASE,
+        VERDICT_HEADER,
+        figure_path,
+        findings,
+        load_envelope,
+        verdict_cells,
+    )
+
+    table = load_envelope(folder)
+    points = table.groupby("row", sort=False)["point"].count()
+    parts = [
+        f"<p>Each of {len(points)} rows varies one scenario key alone from the "
+        f"<code>{BASE}</code> scenario over the range the takeoff must succeed over, at "
+        f"{points.max()} points from end to end, both ends and the middle included "
+        f"({len(table)} runs; docs/envelope.md says what each row and margin is).</p>",
+        *(f"<p class='ours'>{html.escape(line)}</p>" for line in findings(table)),
+        html_table(VERDICT_HEADER, verdict_cells(table)),
+    ]
+    for spec in ENVELOPE_FIGURES:
+        png = base64.b64encode(figure_path(folder, spec).read_bytes()).decode()
+        parts.append(
+            f"<img alt='envelope: {html.escape(spec.ylabel)}' src='data:image/png;base64,{png}'>"
+        )
+    return "\n".join(parts)
 
 
 def _controller_settings(runs: dict[str, RunResults]) -> str:
