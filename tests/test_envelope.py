@@ -2,13 +2,16 @@
 middle, the table has the documented columns, failures are rows with their reasons, and the
 command line refuses a mistake with one line."""
 
+import json
 import re
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
+from typer.testing import CliRunner
 
+import rlv_takeoff.cli as cli
 import rlv_takeoff.envelope as envelope
 from rlv_takeoff import simulate
 from rlv_takeoff.envelope import (
@@ -28,8 +31,10 @@ from rlv_takeoff.envelope import (
 )
 from rlv_takeoff.plots import ENVELOPE_FIGURES, draw_envelope
 from rlv_takeoff.report import envelope_section
+from rlv_takeoff.results import MANIFEST
 
 DOC = Path(__file__).parent.parent / "docs" / "envelope.md"
+runner = CliRunner()
 
 
 @pytest.fixture(scope="module")
@@ -133,6 +138,44 @@ def test_bad_rows_and_points_are_refused():
     for n in (1, 4):
         with pytest.raises(ValueError, match="odd number"):
             check_points(n)
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--rows", "uncertainty.lfit"], "error: --rows: no row 'uncertainty.lfit'; did you mean"),
+        (["--points", "4"], "error: --points 4: give an odd number"),
+    ],
+)
+def test_the_command_refuses_a_mistake_with_one_line(tmp_path, monkeypatch, args, message):
+    monkeypatch.setattr(cli, "sweep", lambda *a, **k: pytest.fail("swept after a mistake"))
+    result = runner.invoke(cli.app, ["envelope", "--out", str(tmp_path / "e"), *args])
+    lines = result.stderr.strip().splitlines()
+    assert result.exit_code == 2 and len(lines) == 1 and lines[0].startswith(message), lines
+    assert not (tmp_path / "e").exists()
+
+
+def test_the_command_writes_its_folder_and_replaces_only_its_own(tmp_path):
+    out = tmp_path / "env"
+    args = ["envelope", "--out", str(out), "--rows", "initial.Y_m,runway.length_m", "--points", "3"]
+    result = runner.invoke(cli.app, [*args, "--workers", "2"])  # on the campaign's workers
+    assert result.exit_code in (0, 1), result.output
+    manifest = json.loads((out / MANIFEST).read_text())
+    assert manifest["kind"] == "envelope"
+    assert set(manifest["files"]) == {
+        "envelope.parquet",
+        "summary.md",
+        *(f"figures/{s.name}.png" for s in ENVELOPE_FIGURES),
+    }
+    table = load_envelope(out)
+    assert table["row"].unique().tolist() == ["initial.Y_m", "runway.length_m"]
+    assert (result.exit_code == 0) == bool(table["success"].all())
+    assert "initial.Y_m" in result.stdout and "runway.length_m" in result.stdout
+    assert runner.invoke(cli.app, args).exit_code in (0, 1)  # its own folder: replaced
+    (out / "notes.txt").write_text("mine")
+    again = runner.invoke(cli.app, args)
+    assert again.exit_code == 2 and "did not write (notes.txt)" in again.stderr
+    assert (out / "notes.txt").read_text() == "mine"
 
 
 def test_the_report_section_is_computed_from_the_folder(table, tmp_path):

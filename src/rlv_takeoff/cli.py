@@ -23,6 +23,18 @@ from .benchmark import check_output as check_bench_output
 from .benchmark import run_benchmark, write_json
 from .config import ConfigError, Scenario, Vehicle, builtin_names, load_scenario, override
 from .config.pack import filled
+from .envelope import (
+    DEFAULT_POINTS,
+    SUMMARY,
+    VERDICT_HEADER,
+    check_points,
+    findings,
+    select,
+    sweep,
+    verdict_cells,
+    verdicts,
+    write_envelope,
+)
 from .nominal import DesignError, nose_lift_authority_speed
 from .paper import PAPER_SCENARIOS
 from .plots import FIGURES, draw, overview, required_scenarios
@@ -282,6 +294,85 @@ def reproduce(
         out.print(
             f"{len(FIGURES)} figures in {out_dir / 'figures'}; report: {out_dir / 'report.html'}"
         )
+
+
+@app.command()
+def envelope(
+    out_dir: Annotated[
+        Path,
+        typer.Option(
+            "--out",
+            "-o",
+            help="The envelope folder to write: envelope.parquet (one row per run), "
+            "figures/*.png, summary.md, manifest.json. An existing folder is replaced "
+            "only if this tool wrote it and it holds nothing else.",
+        ),
+    ],
+    points: Annotated[
+        int,
+        typer.Option(
+            "--points", help="Points per row, odd: both ends of its range and the middle."
+        ),
+    ] = DEFAULT_POINTS,
+    rows: Annotated[
+        str | None,
+        typer.Option(
+            "--rows",
+            metavar="ROW,ROW",
+            help="Sweep only these rows (docs/envelope.md), e.g. "
+            "uncertainty.lift,crosswind-steady; default: every row.",
+        ),
+    ] = None,
+    workers: Annotated[
+        int,
+        typer.Option(
+            min=0,
+            help="Worker processes (0: in this process, the fastest for a few hundred runs; "
+            "N: each run is stopped at the time limit).",
+        ),
+    ] = 0,
+    force: ForceOption = False,
+) -> None:
+    """The flight envelope: each row's key swept alone from the nominal over the range the
+    takeoff must succeed over. Exits 1 if a point fails."""
+    try:
+        chosen = select(rows)
+        check_points(points)
+    except ValueError as exc:
+        _fail(str(exc))
+    columns = (
+        TextColumn("envelope"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("{task.fields[failed]} failed"),
+        TimeElapsedColumn(),
+    )
+    with _writing(out_dir, "envelope", force):
+        with Progress(*columns, console=err, transient=False) as bar:
+            task = bar.add_task("envelope", total=None, failed=0)
+            table = sweep(
+                chosen,
+                points,
+                workers=workers,
+                progress=lambda done, total, failed: bar.update(
+                    task, completed=done, total=total, failed=failed
+                ),
+            )
+        write_envelope(table, out_dir, force=force)
+        verdict = Table(*VERDICT_HEADER, title="the envelope")
+        for cells in verdict_cells(table):
+            verdict.add_row(*cells)
+        out.print(verdict)
+        out.print(findings(table)[0])
+        out.print(f"envelope in {out_dir}")
+        rows_done = verdicts(table)
+        failing = [v.row for v in rows_done if not v.passes]
+        if failing:
+            err.print(
+                f"error: the envelope is not met: {len(failing)} of {len(rows_done)} rows fail "
+                f"({', '.join(failing)}); summary in {out_dir / SUMMARY}"
+            )
+            raise typer.Exit(1)
 
 
 @app.command(name="list")
