@@ -10,9 +10,10 @@ from typer.testing import CliRunner
 
 import rlv_takeoff.cli as cli
 from rlv_takeoff.cli import app
+from rlv_takeoff.envelope import ROWS, load_envelope
 from rlv_takeoff.paper import PAPER_SCENARIOS
-from rlv_takeoff.plots import FIGURES, MARKED_EVENTS, draw, overview, time_window
-from rlv_takeoff.reproduce import load_folder
+from rlv_takeoff.plots import ENVELOPE_FIGURES, FIGURES, MARKED_EVENTS, draw, overview, time_window
+from rlv_takeoff.reproduce import ENVELOPE_POINTS, load_folder
 from rlv_takeoff.results import check_output, load_results
 
 pytestmark = pytest.mark.slow  # whole reproduces and campaigns
@@ -41,6 +42,11 @@ def test_every_figure_and_the_report_are_written(reproduced):
     assert "<h2>Beyond the paper: a Monte Carlo campaign</h2>" in report
     assert "24 cases" in report and "Wilson" in report  # the campaign's own numbers
     assert "not available" not in report  # every finding had its data
+    assert "<h2>Beyond the paper: the envelope</h2>" in report
+    envelope = report.split("the envelope</h2>")[1].split("<h2>")[0]
+    assert "rows pass over their whole required range" in envelope  # computed from its runs
+    assert envelope.count("data:image/png;base64,") == len(ENVELOPE_FIGURES)
+    assert len(load_envelope(out / "envelope")) == len(ROWS) * ENVELOPE_POINTS
     assert "Deviations from the paper" in report and "CL_alpha" in report
     for name in PAPER_SCENARIOS:
         assert (out / name / "metrics.json").is_file()
@@ -49,7 +55,7 @@ def test_every_figure_and_the_report_are_written(reproduced):
         assert name in result.output  # the summary table
     manifest = json.loads((out / "manifest.json").read_text())
     assert manifest["tool"] == "rlv-takeoff" and manifest["kind"] == "reproduce"
-    assert manifest["runs"] == sorted([*PAPER_SCENARIOS, "paper-dispersion"])  # own manifests
+    assert manifest["runs"] == sorted([*PAPER_SCENARIOS, "envelope", "paper-dispersion"])
     assert manifest["files"] == [*(f"figures/fig{n:02d}.png" for n in FIGURES), "report.html"]
     assert not list(out.parent.glob(f".{out.name}.*"))  # no staging left beside it
     size = sum(p.stat().st_size for p in out.rglob("*") if p.is_file())
@@ -172,7 +178,7 @@ def test_reduced_reproduce_still_draws_everything(tmp_path):
     result = runner.invoke(app, ["reproduce", "--out", str(out), "--t-end", "20", "--csv"])
     assert result.exit_code == 0, result.output
     assert len(list((out / "figures").glob("fig*.png"))) == len(FIGURES)
-    assert (out / "report.html").is_file()
+    assert (out / "report.html").is_file() and not (out / "envelope").exists()
     assert {"timeseries.csv", "nominal.csv"} <= {p.name for p in (out / "nominal").iterdir()}
     again = runner.invoke(app, ["reproduce", "--out", str(out), "--t-end", "5"])
     assert again.exit_code == 0, again.output  # its own folder: replaced as a whole

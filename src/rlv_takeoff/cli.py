@@ -39,7 +39,13 @@ from .nominal import DesignError, nose_lift_authority_speed
 from .paper import PAPER_SCENARIOS
 from .plots import FIGURES, draw, overview, required_scenarios
 from .report import SUMMARY_KEYS, format_value, summary_rows
-from .reproduce import DISPERSION_RUNS, figures_and_report, load_folder, reproduce_paper
+from .reproduce import (
+    DISPERSION_RUNS,
+    ENVELOPE_POINTS,
+    figures_and_report,
+    load_folder,
+    reproduce_paper,
+)
 from .results import (
     OutputPathError,
     ResultsError,
@@ -270,9 +276,23 @@ def reproduce(
             "(0: none; none with --t-end).",
         ),
     ] = DISPERSION_RUNS,
+    envelope_points: Annotated[
+        int,
+        typer.Option(
+            "--envelope-points",
+            help="Points per row of the envelope swept into OUT/envelope for the report's "
+            "section on it: odd, at least 3 (0: none; none with --t-end).",
+        ),
+    ] = ENVELOPE_POINTS,
     force: ForceOption = False,
 ) -> None:
-    """Reproduce the paper: every scenario, figures 7-17, a dispersion campaign, a report."""
+    """Reproduce the paper: every scenario, figures 7-17, a dispersion campaign, the envelope,
+    a report."""
+    if envelope_points:
+        try:
+            check_points(envelope_points)
+        except ValueError as exc:
+            _fail(str(exc).replace("--points", "--envelope-points"))
     columns = (
         TextColumn("{task.description}"),
         BarColumn(),
@@ -281,13 +301,14 @@ def reproduce(
     )
     with _writing(out_dir, "reproduce", force):
         with Progress(*columns, console=err, transient=False) as bar:
-            task = bar.add_task("simulating", total=len(PAPER_SCENARIOS) + 2)
+            task = bar.add_task("simulating", total=len(PAPER_SCENARIOS) + 3)
             runs = reproduce_paper(
                 out_dir,
                 t_end_s=t_end,
                 csv=csv,
                 force=force,
                 campaign_runs=campaign_runs,
+                envelope_points=envelope_points,
                 progress=lambda done: bar.update(task, advance=1, description=done),
             )
         _summary(runs)

@@ -165,7 +165,7 @@ def html_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
     return f"<table><tr>{head}</tr>{body}</table>"
 
 
-def envelope_section(folder: Path) -> str:
+def envelope_section(folder: Path | str) -> str:
     """The envelope folder ``folder`` as an HTML fragment: what it sweeps, its findings, the
     verdict of every row and its figures, all from the folder's files."""
     from .envelope import (  # here: envelope.py imports this module
@@ -177,13 +177,14 @@ def envelope_section(folder: Path) -> str:
         verdict_cells,
     )
 
+    folder = Path(folder)
     table = load_envelope(folder)
     points = table.groupby("row", sort=False)["point"].count()
     parts = [
         f"<p>Each of {len(points)} rows varies one scenario key alone from the "
         f"<code>{BASE}</code> scenario over the range the takeoff must succeed over, at "
         f"{points.max()} points from end to end, both ends and the middle included "
-        f"({len(table)} runs; docs/envelope.md says what each row and margin is).</p>",
+        "(docs/envelope.md says what each row and margin is).</p>",
         *(f"<p class='ours'>{html.escape(line)}</p>" for line in findings(table)),
         html_table(VERDICT_HEADER, verdict_cells(table)),
     ]

@@ -8,9 +8,10 @@ from collections.abc import Callable
 from pathlib import Path
 
 from .config import load_scenario, override
+from .envelope import sweep, write_envelope
 from .paper import PAPER_SCENARIOS
 from .plots import draw_all
-from .report import DISPERSION, write_report
+from .report import DISPERSION, ENVELOPE, write_report
 from .results import RunResults, load_results, staged, write_results
 from .simulate import simulate
 
@@ -38,6 +39,7 @@ def run_scenarios(
 
 
 DISPERSION_RUNS = 500  # cases of the built-in campaign report.DISPERSION that make demo runs
+ENVELOPE_POINTS = 5  # points per row of the envelope (report.ENVELOPE) that make demo sweeps
 
 
 def reproduce_paper(
@@ -46,12 +48,14 @@ def reproduce_paper(
     csv: bool = False,
     force: bool = False,
     campaign_runs: int = DISPERSION_RUNS,
+    envelope_points: int = ENVELOPE_POINTS,
     progress: Callable[[str], None] | None = None,
 ) -> dict[str, RunResults]:
-    """Every paper scenario, ``campaign_runs`` cases of the paper-dispersion campaign (none
-    for a reduced run, ``t_end_s``), the figures and the report as the folder ``out``
-    (replaced only as ``results.check_output`` allows); ``progress`` is told of each of the
-    ``len(PAPER_SCENARIOS) + 2`` steps when it is done."""
+    """Every paper scenario, ``campaign_runs`` cases of the paper-dispersion campaign and the
+    envelope at ``envelope_points`` per row (neither for a reduced run, ``t_end_s``; 0: none),
+    the figures and the report as the folder ``out`` (replaced only as
+    ``results.check_output`` allows); ``progress`` is told of each of the
+    ``len(PAPER_SCENARIOS) + 3`` steps when it is done."""
     with staged(out, "reproduce", force=force) as stage:
         runs = run_scenarios(stage, t_end_s=t_end_s, csv=csv, progress=progress)
         if campaign_runs > 0 and t_end_s is None:
@@ -62,6 +66,11 @@ def reproduce_paper(
             run_campaign(resolve(spec), stage / DISPERSION)
         if progress is not None:
             progress(f"ran {campaign_runs if t_end_s is None else 0} dispersed takeoffs")
+        swept = envelope_points > 0 and t_end_s is None
+        if swept:  # in this process: its core is loaded and its nominal designed
+            write_envelope(sweep(points=envelope_points), stage / ENVELOPE)
+        if progress is not None:
+            progress(f"swept the envelope at {envelope_points if swept else 0} points per row")
         figures_and_report(runs, stage)
         if progress is not None:
             progress("drew the figures and the report")
