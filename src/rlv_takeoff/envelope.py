@@ -1,8 +1,8 @@
 """The flight envelope: how far each key may move, one at a time, from the base scenario
 (``nominal``) and the takeoff still succeed. The rows are declared once (``ROWS``); ``sweep``
-flies each at N points on the campaign's worker processes and returns a tidy table, one row
-per run, with its verdict and margins; ``write_envelope`` writes it as a folder: the table,
-the figures and a summary (docs/envelope.md)."""
+flies each at N points as chunks of a campaign (in this process or on its workers) and
+returns a tidy table, one row per run, with its verdict and margins; ``write_envelope``
+writes it as a folder: the table, the figures and a summary (docs/envelope.md)."""
 
 from __future__ import annotations
 
@@ -249,10 +249,7 @@ def sweep(
         run_local(job, iter(chunks), min(workers, len(chunks)), done)
     for (row, low, xs), chunk in zip(plan, chunks, strict=True):
         for point, (case, value) in enumerate(zip(chunk.cases, xs, strict=True)):
-            records.append(
-                _record(row, point, value, low, results[case], scenario, vehicle)
-                | {"wall_s": results[case].get("wall_s")}
-            )
+            records.append(_record(row, point, value, low, results[case], scenario, vehicle))
     order = {row.name: i for i, row in enumerate(rows)}
     records.sort(key=lambda r: (order[r["row"]], r["point"]))
     return pa.Table.from_pylist(records, schema=SCHEMA).to_pandas()
@@ -302,13 +299,13 @@ def _record(
     point: int,
     value: float,
     low: float,
-    metrics: dict[str, Any],
+    run: dict[str, Any],
     scenario: Scenario,
     vehicle: Vehicle,
 ) -> dict[str, Any]:
-    """One run's row: where it is, its verdict, its metrics and the margins derived from them
-    against the limits of the run's runway and vehicle."""
-    m = {name: metrics.get(name) for name in _METRICS}
+    """One run's row from its campaign row (``run``): where it is, its verdict, its metrics
+    and the margins derived from them against the limits of its runway and vehicle."""
+    m = {name: run.get(name) for name in _METRICS}
     m["success"] = bool(m["success"])
 
     def at(key: str) -> float:
