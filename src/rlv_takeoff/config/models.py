@@ -333,9 +333,23 @@ class GroundEffect(Strict):
     H_ge_m: Pos = 20.0
 
 
-class Wind(Strict):
-    """Crosswind: its speed and the height where it starts."""
+class Gust(Strict):
+    """A 1-cosine discrete gust (CS/FAR 25.341's shape) met at a point of the runway."""
 
+    amplitude_mps: Annotated[float, Field(ge=-50.0, le=50.0)] = 0.0
+    length_m: Annotated[float, Field(gt=0.0, le=1000.0)] = 30.0
+    axis: Literal["head", "vertical", "cross"] = "cross"
+    start_X_m: float = 1000.0
+
+
+class Wind(Strict):
+    """Steady wind by speed and direction, its shear, a discrete gust, and the paper's
+    crosswind: its speed and the height where it starts."""
+
+    speed_mps: Annotated[float, Field(ge=0.0, le=50.0)] = 0.0
+    from_deg: Annotated[float, Field(ge=-360.0, le=360.0)] = 0.0
+    shear_z0_m: Annotated[float, Field(ge=0.0, le=1.0)] = 0.04572
+    gust: Gust = Gust()
     crosswind_mps: Annotated[float, Field(ge=-50.0, le=50.0)] = 0.0
     crosswind_onset_H_m: NonNeg = 20.0
 

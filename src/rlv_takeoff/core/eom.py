@@ -86,7 +86,7 @@ def derivatives(x, u, d, p, xdot, aux, full=True):
     phase = d[Disc.phase]
     ideal = active(p)
     vx, vy, vz = x[State.v_xg], x[State.v_yg], x[State.v_zg]
-    gx, gy, gz = wind_earth(p, d)
+    gx, gy, gz = wind_earth(x, p, d)
     if ideal:
         C = attitude(x, u, d, p, vx - gx, vy - gy, vz - gz, vx, vz)
     else:
@@ -195,7 +195,7 @@ def derivatives(x, u, d, p, xdot, aux, full=True):
     aux[Aux.L], aux[Aux.D], aux[Aux.Z], aux[Aux.T] = L, D, Z, T
     aux[Aux.P_n], aux[Aux.P_ml], aux[Aux.P_mr] = P_n, P_ml, P_mr
     aux[Aux.Q_friction], aux[Aux.F_side] = -F_long, F_side
-    aux[Aux.k_ge], aux[Aux.wind_z] = k_ge, gz
+    aux[Aux.k_ge], aux[Aux.wind_x], aux[Aux.wind_y], aux[Aux.wind_z] = k_ge, gx, gy, gz
     aux[Aux.M_x_aero], aux[Aux.M_y_aero], aux[Aux.M_z_aero] = Mx, My, Mz
     aux[Aux.rho] = rho
     # the tail point (-tail_arm, -tail_height, 0) in body axes, its earth height via C_bg^T

@@ -1,11 +1,49 @@
-"""Wind in the earth frame: a crosswind along z_g (positive blowing to the right) that is on
-from brake release or switched on by the onset event (docs/model.md §5, paper V.C)."""
+"""Wind in the earth frame (docs/model.md §5): a steady wind by speed and direction with a
+logarithmic shear profile (MIL-F-8785C), a 1-cosine discrete gust (CS/FAR 25.341's shape) and
+the paper's crosswind (V.C), on from brake release or switched on by the onset event."""
+
+import math
 
 from .._jit import njit
-from .layout import Disc, Par
+from .layout import Disc, Par, State
+
+H_REF_M = 6.096  # 20 ft: the height the steady wind is given at (MIL-F-8785C)
 
 
 @njit
-def wind_earth(p, d):
-    """(w_x, w_y, w_z) [m/s]."""
-    return 0.0, 0.0, p[Par.crosswind] * d[Disc.wind_on]
+def shear_factor(h, z0):
+    """W(h) / W(20 ft) = ln(h / z0) / ln(20 ft / z0), zero below z0; 1 without shear."""
+    if z0 <= 0.0:
+        return 1.0
+    return math.log(max(h, z0) / z0) / math.log(H_REF_M / z0)
+
+
+@njit
+def gust(s, amplitude, length):
+    """The 1-cosine gust U(s) = A/2 (1 - cos(pi s / H)) over 0 <= s <= 2H, zero elsewhere."""
+    if s < 0.0 or s > 2.0 * length:
+        return 0.0
+    return 0.5 * amplitude * (1.0 - math.cos(math.pi * s / length))
+
+
+@njit
+def wind_earth(x, p, d):
+    """(w_x, w_y, w_z) [m/s] at the vehicle: x_g along the runway, y_g up, z_g to the right.
+
+    The steady wind blows from ``wind_from`` (0 a headwind, pi/2 from the right) at its speed
+    times the shear factor at the CG's height above the runway; the gust acts along its axis
+    (a headwind, an updraft, or blowing to the right) by the distance X run into it."""
+    h = x[State.H] + p[Par.cg_height]
+    W = p[Par.wind_speed] * shear_factor(h, p[Par.wind_z0])
+    wx = -W * math.cos(p[Par.wind_from])
+    wy = 0.0
+    wz = -W * math.sin(p[Par.wind_from]) + p[Par.crosswind] * d[Disc.wind_on]
+    U = gust(x[State.X] - p[Par.gust_start], p[Par.gust_amplitude], p[Par.gust_length])
+    axis = int(p[Par.gust_axis])
+    if axis == 0:
+        wx -= U
+    elif axis == 1:
+        wy += U
+    else:
+        wz += U
+    return wx, wy, wz
