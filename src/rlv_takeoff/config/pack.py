@@ -86,7 +86,7 @@ def _params(
         "nom_t_rotation": nominal.t_rotation if nominal else 0.0,
         "nom_t_liftoff": nominal.t_liftoff if nominal else 0.0,
         "clock_events": float(s.guidance.clock == "events"),
-        "gust_axis": ("head", "vertical", "cross").index(s.wind.gust.axis),
+        "gust_axis": lay.GustAxis[s.wind.gust.axis.upper()],
         "V_R": nominal.V_R if nominal is not None else s.nominal.V_R_mps or 0.0,
         **_tail_geometry(v, s.guidance.tail_margin_m),
         "zeta_V": second_order(1.0, s.guidance.speed.overshoot_pct)[1],

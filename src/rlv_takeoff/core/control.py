@@ -11,6 +11,7 @@ from .guidance import (
     lateral_pid_step,
     nominal_at,
     nominal_clocks,
+    program_time,
     start_rotation,
     tlc_commands,
     tlc_step,
@@ -136,10 +137,9 @@ def controller(t, tick, liftoff_now, x, aux, d, p, tab, c, tel, u):
     elif active(p):
         de = elevator_for(0.0, 1.0, M_F0, E, G, p)  # trim: the attitude is given
     else:
-        # on the runway the late-lift-off rise is not in the nominal: no preview past its lift-off
-        tau_preview = tau_att if airborne else min(tau_att, p[Par.nom_t_liftoff])
+        tau_program = program_time(tau_att, airborne, p)  # no preview of the late rise
         acc = mpc_acceleration(
-            alpha_cmd, aux[Aux.alpha], x[State.omega_z], aux[Aux.theta_dot], tab, p, tau_preview
+            alpha_cmd, aux[Aux.alpha], x[State.omega_z], aux[Aux.theta_dot], tab, p, tau_program
         )
         if phase != Phase.THREE_WHEEL:  # on three wheels the demand must grow to lift the nose
             acc = rate_limited(acc, x[State.omega_z], p)

@@ -91,13 +91,20 @@ def anchor_at_liftoff(t, V, tab, c, p):
 
 
 @njit
+def program_time(tau_att, airborne, p):
+    """The nominal time of the attitude program proper: on the runway it stops at the
+    nominal lift-off (what lies past it, the late-lift-off rise, is not in the nominal)."""
+    return tau_att if airborne else min(tau_att, p[Par.nom_t_liftoff])
+
+
+@njit
 def attitude_reference(tau_att, airborne, tab, p, c):
     """The alpha program at tau_att: the nominal's, plus on the runway, once tau_att is past
     the nominal lift-off without a lift-off, a rise at late_alpha_rate up to the pitch that
     leaves the tail margin (alpha = pitch on the runway); after lift-off that extra alpha
     fades out at the same rate."""
     t_lo = p[Par.nom_t_liftoff]
-    base = nominal_at(tab, p, Nom.alpha, min(tau_att, t_lo) if not airborne else tau_att)
+    base = nominal_at(tab, p, Nom.alpha, program_time(tau_att, airborne, p))
     if p[Par.clock_events] == 0:
         return base
     rate = p[Par.late_alpha_rate]

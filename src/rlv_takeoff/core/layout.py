@@ -140,7 +140,7 @@ class Par(Table):
     gust_amplitude = "m/s", "1-cosine gust amplitude", "wind.gust.amplitude_mps"
     gust_length = "m", "1-cosine gust gradient distance", "wind.gust.length_m"
     gust_start = "m", "distance along the runway where the gust starts", "wind.gust.start_X_m"
-    gust_axis = "-", "gust axis: 0 head, 1 vertical, 2 cross (``wind.gust.axis``)"
+    gust_axis = "-", "gust axis (``GustAxis``)"
     crosswind = "m/s", "crosswind, positive blowing to the right", "wind.crosswind_mps"
     crosswind_onset_H = "m", "height where the crosswind starts", "wind.crosswind_onset_H_m"
     a_n = "m", "nose-gear lever arm", "vehicle.gear.a_n_m"
@@ -279,6 +279,14 @@ class Pitch(IntEnum):
 
     MPC = 0
     IMPC = 1
+
+
+class GustAxis(IntEnum):
+    """The axis of the discrete gust (``Par.gust_axis``; ``wind.gust.axis`` by name)."""
+
+    HEAD = 0
+    VERTICAL = 1
+    CROSS = 2
 
 
 class Nom(Table):

@@ -5,7 +5,7 @@ the paper's crosswind (V.C), on from brake release or switched on by the onset e
 import math
 
 from .._jit import njit
-from .layout import Disc, Par, State
+from .layout import Disc, GustAxis, Par, State
 
 H_REF_M = 6.096  # 20 ft: the height the steady wind is given at (MIL-F-8785C)
 
@@ -40,9 +40,9 @@ def wind_earth(x, p, d):
     wz = -W * math.sin(p[Par.wind_from]) + p[Par.crosswind] * d[Disc.wind_on]
     U = gust(x[State.X] - p[Par.gust_start], p[Par.gust_amplitude], p[Par.gust_length])
     axis = int(p[Par.gust_axis])
-    if axis == 0:
+    if axis == GustAxis.HEAD:
         wx -= U
-    elif axis == 1:
+    elif axis == GustAxis.VERTICAL:
         wy += U
     else:
         wz += U
