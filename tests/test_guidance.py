@@ -228,3 +228,22 @@ def test_the_runway_pitch_limit_leaves_the_tail_margin(setup):
     clearance -= p[lay.Par.tail_height] * math.cos(pitch)
     assert clearance == pytest.approx(scenario(CLOSED).guidance.tail_margin_m, abs=1e-12)
     assert math.radians(13.0) < pitch < math.radians(16.0)  # between the climb and the strike
+
+
+def test_a_lift_off_at_a_control_tick_restarts_the_height_clock_too():
+    """In the ideal-attitude mode the attitude follows each tick's command, so the lift-off
+    can fire at the tick itself rather than inside a step; its clocks restart all the same
+    (they used to stay on the time clock)."""
+    from rlv_takeoff import simulate
+
+    r = simulate("lift-10")  # ideal attitude, 10 % less lift: lifts off late, at a tick
+    t_lo, _ = _liftoff_row(r)
+    assert abs(t_lo / r.nominal.dt - round(t_lo / r.nominal.dt)) < 1e-6  # on the tick grid
+    assert t_lo > r.nominal.t_liftoff + 0.5
+    # it skips off the runway twice; until the first re-contact the clock is that of the tick
+    t_contact = next(e["t_s"] for e in r.events if e["event"] == "ground_contact_after_liftoff")
+    rows, tick = _airborne_ticks(r)
+    first = r.column("t_s")[rows] < t_contact  # rows logged before it: their tick too
+    want = _nominal_column(r.nominal, lay.Nom.H, tick[first] - (t_lo - r.nominal.t_liftoff))
+    assert first.sum() > 20
+    assert np.allclose(r.column("H_ref_m")[rows][first], want, atol=1e-9)

@@ -94,6 +94,19 @@ def _fire_unloaded(t, x, u, d, p, g, xdot, aux, events, n_ev):
 
 
 @njit
+def _after_events(t, lifted, x, u, d, p, tab, c, tel, g, xdot, aux, events, n_ev):
+    """What follows the events carried out at t (the run going on), at a step or at a tick:
+    the support loads already negative fire, and if the vehicle has lifted off (``lifted``, or
+    one of those) the control laws run again at the lift-off, guidance and clocks included,
+    with the events re-evaluated there. Returns the events recorded."""
+    n_ev, unloaded = _fire_unloaded(t, x, u, d, p, g, xdot, aux, events, n_ev)
+    if (lifted or unloaded != 0) and d[Disc.phase] == Phase.AIRBORNE:
+        controller(t, -1, True, x, aux, d, p, tab, c, tel, u)
+        event_values(x, u, d, p, g, xdot, aux)
+    return n_ev
+
+
+@njit
 def _finite(x):
     for v in x:
         if not math.isfinite(v):
@@ -153,7 +166,7 @@ def fly(x0, d0, p, tab, log, events):
     controller(t, 0, False, x, aux, d, p, tab, c, tel, u)
     n_ev = _ideal_rotation(t, x, u, d, p, aux, events, n_ev)
     event_values(x, u, d, p, g0, xdot, aux)
-    n_ev, _ = _fire_unloaded(t, x, u, d, p, g0, xdot, aux, events, n_ev)
+    n_ev = _after_events(t, False, x, u, d, p, tab, c, tel, g0, xdot, aux, events, n_ev)
     record(log, n_log, t, x, u, d, aux, c, tel, p)
     n_log += 1
     for i in range(n_steps):
@@ -168,12 +181,16 @@ def fly(x0, d0, p, tab, log, events):
                 # tick itself (a re-trim that unloads the main gear): it fires now, or no
                 # later step would see it cross
                 fired = n_ev
+                was_airborne = d[Disc.phase] == Phase.AIRBORNE
                 n_ev, status = _fire_at_tick(t, x, d, p, g_try, g0, events, n_ev, aux)
                 if n_ev > fired or status != Status.RUNNING:
                     event_values(x, u, d, p, g0, xdot, aux)  # in the new phase
                     if status == Status.RUNNING:
-                        n_ev, _ = _fire_unloaded(t, x, u, d, p, g0, xdot, aux, events, n_ev)
-                    if n_log >= log.shape[0]:
+                        lifted = not was_airborne and d[Disc.phase] == Phase.AIRBORNE
+                        n_ev = _after_events(
+                            t, lifted, x, u, d, p, tab, c, tel, g0, xdot, aux, events, n_ev
+                        )
+                    if n_log >= log.shape[0] or n_ev >= events.shape[0]:
                         return n_log, n_ev, Status.log_full
                     record(log, n_log, t, x, u, d, aux, c, tel, p)
                     n_log += 1
@@ -213,11 +230,9 @@ def fly(x0, d0, p, tab, log, events):
                         status = s
             event_values(x, u, d, p, g0, xdot, aux)
             if status == Status.RUNNING:
-                n_ev, unloaded = _fire_unloaded(t, x, u, d, p, g0, xdot, aux, events, n_ev)
-                lifted = lifted or unloaded != 0
-            if lifted and d[Disc.phase] == Phase.AIRBORNE and status == Status.RUNNING:
-                controller(t, -1, True, x, aux, d, p, tab, c, tel, u)
-                event_values(x, u, d, p, g0, xdot, aux)
+                n_ev = _after_events(
+                    t, lifted, x, u, d, p, tab, c, tel, g0, xdot, aux, events, n_ev
+                )
             # a full event record would drop the next event (a lift-off among them)
             if n_log >= log.shape[0] or n_ev >= events.shape[0]:
                 return n_log, n_ev, Status.log_full
