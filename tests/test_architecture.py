@@ -38,7 +38,8 @@ def test_the_recorder_writes_every_log_column():
     packed.p[lay.Par.t_end] = 1.0
     log = np.full((200, lay.N_L), np.nan)
     events = np.full((8, lay.N_EV_COL), np.nan)
-    n_log, _, _ = fly(packed.x0, packed.d0, packed.p, packed.tab, log, events)
+    stats = lay.STAT_INITIAL.copy()
+    n_log, _, _ = fly(packed.x0, packed.d0, packed.p, packed.tab, log, events, stats)
     unwritten = [c.name for c in lay.Log if np.isnan(log[:n_log, c]).any()]
     assert n_log > 50 and not unwritten, unwritten
 

@@ -7,8 +7,10 @@ takeoff carries that to about 1e-9 m there (at most 1.3e-9 m measured on an AMD 
 AVX2 against the file); a change of behaviour moves them by far more. Four values of the NESC
 case were 0.0 for quantities it never had (the on-ground offset, the sideslip of a brick with
 no airflow, and the point where it crossed the 35 ft screen: it never lifted off a runway);
-they are null now. Regenerate the file only for a change of the physics or the control laws,
-and say so."""
+they are null now. The lift-off of lift-10 and of turbulence-moderate, which touch the runway
+again after their first lift-off, is their last one since issue 20 (item 3): those five values
+were made again then. Regenerate the file only for a change of the physics or the control
+laws, or of what a metric means, and say so."""
 
 import json
 import math

@@ -44,7 +44,7 @@ def test_perfect_sensors_read_the_truth_and_draw_nothing():
     base, vehicle = load_scenario("crosswind")
     packed = pack(base, vehicle, design_nominal(base, vehicle))
     assert packed.p[lay.Par.sens_on] == 0.0 and packed.p[lay.Par.rand_n] == 0.0
-    log, _, _ = run_packed(packed)  # the golden test holds its metrics to before sensors
+    log = run_packed(packed)[0]  # the golden test holds its metrics to before sensors
     for channel in lay.Sens:
         truth = lay.Log[_truth_column(channel)]
         assert np.array_equal(log[:, truth], log[:, lay.Log[_meas_column(channel)]])

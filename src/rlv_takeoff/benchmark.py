@@ -58,7 +58,7 @@ def time_it(fn: Callable[[], Any], runs: int, warmup: int = 1) -> Timing:
 def _packed_run(scenario: Scenario, vehicle: Vehicle) -> tuple[Packed, np.ndarray]:
     """(the packed run, its log)."""
     packed = pack(scenario, vehicle, nominal=design_nominal(scenario, vehicle))
-    log, _, _ = run_packed(packed)
+    log = run_packed(packed)[0]
     return packed, log
 
 

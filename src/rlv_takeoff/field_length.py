@@ -35,10 +35,11 @@ Progress = Callable[[int], None]
 
 
 def screen_distance(result: Result, height: float) -> float | None:
-    """X [m] where the CG first climbs ``height`` above its rest height after the lift-off,
-    interpolated between log rows; None if it never does."""
+    """X [m] where the CG first climbs ``height`` above its rest height after the (last)
+    lift-off, interpolated between log rows (a row per step: ``_Runs.fly``); None if it never
+    does."""
     col = {n: result.data[:, i] for i, n in enumerate(result.columns)}
-    lof = next((e for e in result.events if e["event"] == "liftoff"), None)
+    lof = next((e for e in reversed(result.events) if e["event"] == "liftoff"), None)
     if lof is None:
         return None
     after = np.nonzero((col["t_s"] >= lof["t_s"]) & (col["H_m"] >= height))[0]
@@ -80,7 +81,9 @@ class _Runs:
         self.V_R = self.aeo.metrics["V_R_nominal_mps"]
 
     def fly(self, scenario: Scenario, **sections: Any) -> Result:
-        result = simulate(override(scenario, **sections) if sections else scenario, self.vehicle)
+        # the distances are read off the rows: a row per step, whatever the scenario logs
+        sections["run"] = {"log_every_steps": 1}
+        result = simulate(override(scenario, **sections), self.vehicle)
         self.count += 1
         if self.progress is not None:
             self.progress(self.count)

@@ -14,8 +14,8 @@ from .config import Packed
 from .core import layout as lay
 from .core.loop import fly
 
-MAX_EVENTS = 64
-_EXTRA_ROWS = 4 * MAX_EVENTS  # event rows come on top of one row per step
+EVENTS_FIRST = 64  # room for the events of a run; doubled while a run fills it, up to
+EVENTS_MAX = 4096  # a run with more events than this chatters: it ends ``log_full``
 
 
 def _cached_loop() -> bool:
@@ -45,14 +45,22 @@ def announce_compilation() -> None:
         )
 
 
-def run_packed(packed: Packed) -> tuple[np.ndarray, np.ndarray, int]:
+def run_packed(packed: Packed) -> tuple[np.ndarray, np.ndarray, int, np.ndarray]:
     """Fly ``packed`` (``config.pack``): (log rows in SI and radians, event rows, status code,
-    a ``layout.Status``). The recorder holds a row per step plus room for the events."""
+    a ``layout.Status``, the running statistics of every row, ``layout.Stat``). The recorder
+    holds a row per logged step plus room for the events; a run that fills it is flown again
+    with twice the room, up to ``EVENTS_MAX`` events (the same run: it is deterministic)."""
     announce_compilation()
     n_steps = int(packed.p[lay.Par.t_end] / packed.p[lay.Par.dt] + 0.5)
     every = int(packed.p[lay.Par.log_every])
     rows = (n_steps // every if every > 0 else 0) + 2
-    log = np.empty((rows + _EXTRA_ROWS, lay.N_L))
-    events = np.empty((MAX_EVENTS, lay.N_EV_COL))
-    n_log, n_ev, status = fly(packed.x0, packed.d0, packed.p, packed.tab, log, events)
-    return log[:n_log], events[:n_ev], int(status)
+    room = EVENTS_FIRST
+    while True:
+        # event rows (each event's row, and up to four events a row) come on top of the steps
+        log = np.empty((rows + 4 * room, lay.N_L))
+        events = np.empty((room, lay.N_EV_COL))
+        stats = lay.STAT_INITIAL.copy()
+        n_log, n_ev, status = fly(packed.x0, packed.d0, packed.p, packed.tab, log, events, stats)
+        if status != lay.Status.log_full or room >= EVENTS_MAX:
+            return log[:n_log], events[:n_ev], int(status), stats
+        room *= 2

@@ -82,6 +82,16 @@ def nose_lift_authority_speed(scenario: Scenario, vehicle: Vehicle) -> float:
     return hi
 
 
+def rotation_speed(scenario: Scenario, vehicle: Vehicle, V_auth: float | None = None) -> float:
+    """V_R of the nominal program: ``nominal.V_R_mps``, or by default the nose-lift authority
+    speed (``V_auth`` if it is known) times ``nominal.V_R_margin``."""
+    if scenario.nominal.V_R_mps is not None:
+        return scenario.nominal.V_R_mps
+    if V_auth is None:
+        V_auth = nose_lift_authority_speed(scenario, vehicle)
+    return V_auth * scenario.nominal.V_R_margin
+
+
 def design_key(scenario: Scenario, vehicle: Vehicle) -> str:
     """A hash of exactly what the nominal design depends on: the design scenario (the
     controllers' view, its name and description left out) and the vehicle."""
@@ -119,14 +129,14 @@ def design_nominal(scenario: Scenario, vehicle: Vehicle) -> Nominal:
     ``DesignError`` if a given ``nominal.V_R_mps`` is below the nose-lift authority speed or
     that flight does not reach the safe altitude."""
     V_auth = nose_lift_authority_speed(scenario, vehicle)
-    V_R = scenario.nominal.V_R_mps or V_auth * scenario.nominal.V_R_margin
+    V_R = rotation_speed(scenario, vehicle, V_auth)
     if V_R < V_auth:
         raise DesignError(
             f"nominal.V_R_mps = {V_R:g} m/s is below the speed at which full "
             f"elevator lifts the nose wheel ({V_auth:.1f} m/s)"
         )
     packed = pack(design_scenario(scenario, V_R), vehicle)
-    log, events, status = run_packed(packed)
+    log, events, status, _ = run_packed(packed)
     status_name = lay.Status(status).name
     times = {lay.Ev(int(e[lay.EvCol.code])).name: e[lay.EvCol.t] for e in events}
     if status_name != "safe_altitude" and "liftoff" not in times:

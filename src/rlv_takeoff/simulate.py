@@ -15,7 +15,7 @@ from .config import Scenario, Vehicle, load_scenario, pack, validate_scenario
 from .config.pack import baseline_laws
 from .core import layout as lay
 from .kernel import announce_compilation, run_packed
-from .metrics import DESIGN_FAILED, takeoff_metrics
+from .metrics import DESIGN_FAILED, no_rows, takeoff_metrics
 from .nominal import DesignError, cached_design
 from .trajectory import Nominal, Schedules
 
@@ -91,7 +91,7 @@ def simulate(scenario: Scenario | str | Path, vehicle: Vehicle | None = None) ->
 
         schedules = cached_schedules(scenario, vehicle, nominal)
     packed = pack(scenario, vehicle, nominal=nominal, schedules=schedules)
-    log, ev, status = run_packed(packed)
+    log, ev, status, stats = run_packed(packed)
     data = log * _SCALE
     columns = COLUMNS
     if packed.p[lay.Par.sens_on] == 0:
@@ -99,13 +99,11 @@ def simulate(scenario: Scenario | str | Path, vehicle: Vehicle | None = None) ->
     events = [_event_dict(row) for row in ev]
     status_name = lay.Status(status).name
     metrics = takeoff_metrics(
-        columns,
-        data,
+        stats,
         events,
         status_name,
         takeoff=bool(packed.d0[lay.Disc.phase] != lay.Phase.AIRBORNE),
         closed_loop=closed_loop,
-        tlc_violation=bool(np.any(log[:, lay.Log.tlc_violation] != 0.0)),
     )
     if closed_loop:
         metrics.update(nominal_metrics(nominal))
@@ -117,7 +115,7 @@ def simulate(scenario: Scenario | str | Path, vehicle: Vehicle | None = None) ->
 def _design_failure(scenario: Scenario, vehicle: Vehicle, reason: str) -> Result:
     """The Result of a closed-loop case whose nominal cannot be designed: nothing was flown."""
     data = np.empty((0, len(COLUMNS)))
-    metrics = takeoff_metrics(COLUMNS, data, [], DESIGN_FAILED, closed_loop=True)
+    metrics = takeoff_metrics(no_rows(), [], DESIGN_FAILED, closed_loop=True)
     metrics["failure_reason"] = f"nominal design: {reason}"
     metrics.update(nominal_metrics(None))
     return Result(scenario, vehicle, COLUMNS, data, [], metrics, DESIGN_FAILED, None)
@@ -144,4 +142,5 @@ def _event_dict(row: np.ndarray) -> dict[str, Any]:
         "Y_m": float(row[c.Y]),
         "H_m": float(row[c.H]),
         "pitch_deg": math.degrees(row[c.pitch]),
+        "yaw_deg": math.degrees(row[c.yaw]),
     }

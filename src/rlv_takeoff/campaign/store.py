@@ -19,7 +19,6 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
@@ -27,9 +26,9 @@ import tomli_w
 
 from .. import __version__
 from .._jit import core_digest
-from ..metrics import DESIGN_FAILED, takeoff_metrics
+from ..metrics import METRICS, TRACKING
 from ..results import MANIFEST, TOOL, OutputPathError
-from ..simulate import COLUMNS, nominal_metrics
+from ..simulate import nominal_metrics
 
 KIND = "campaign"
 SPEC_FILE = "campaign.toml"
@@ -37,10 +36,7 @@ RUNS = "runs"
 CASES = "cases"
 REPORT = "report.html"
 LIBRARIES = ("numpy", "numba", "scipy", "pandas", "pyarrow", "pydantic")
-METRIC_COLUMNS = (
-    *takeoff_metrics(COLUMNS, np.empty((0, len(COLUMNS))), [], DESIGN_FAILED, closed_loop=True),
-    *nominal_metrics(None),
-)
+METRIC_COLUMNS = (*METRICS, *TRACKING, *nominal_metrics(None))
 TEXT_METRICS = ("outcome", "failure_reason", "status", "decision")
 FLAG_METRICS = ("takeoff", "success", "lifted_off", "tail_strike", "tlc_stability_ok")
 _SHARD = re.compile(r"part-(\d+)-(\d+)\.parquet")

@@ -640,6 +640,7 @@ class EvCol(Table):
     Y = "m", "lateral offset"
     H = "m", "height"
     pitch = "rad", "pitch"
+    yaw = "rad", "yaw, positive left"
 
 
 N_X, N_U, N_TURB, N_D, N_P, N_NOM, N_A, N_C, N_T, N_E, N_EV_COL = (
@@ -829,6 +830,104 @@ NOMINAL_LOG_COLUMNS = (
     Log.delta_e_deg,
     Log.throttle,
     Log.mass_kg,
+)
+
+
+# --- running statistics of the log rows ----------------------------------------------------
+SCREEN_HEIGHT_M = 10.7  # the 35 ft screen of FAR 25.113
+BETA_MIN_AIRSPEED_MPS = 20.0  # below this the sideslip of a slow vehicle means little
+
+
+class Reduce(IntEnum):
+    """How a ``Stat`` folds the rows it sees (``RMS``: a sum of squares beside a ``COUNT``)."""
+
+    MAX = 0
+    MIN = 1
+    MAX_ABS = 2
+    SUM_SQ = 3
+    COUNT = 4
+    FIRST = 5
+    LAST = 6
+    SCREEN = 7  # the first row airborne at or above the screen height since the last lift-off
+
+
+class Where(IntEnum):
+    """The rows a ``Stat`` sees: all, on the runway, airborne, pitch free (two wheels or
+    airborne), with airflow (airspeed above ``BETA_MIN_AIRSPEED_MPS``)."""
+
+    ALL = 0
+    GROUND = 1
+    AIR = 2
+    FREE = 3
+    FLOWING = 4
+
+
+class Stat(Table):
+    """What the loop keeps of every row it produces, logged or not (``recorder.accumulate``):
+    the metrics' extremes, sums and crossings are exact at any log rate. A member's key is
+    ``"reduce column [- column] [where]"`` of ``Reduce``, ``Log`` and ``Where`` (lower case)."""
+
+    rows = "-", "rows seen", "count t_s"
+    pitch_max = "rad", "largest pitch", "max pitch_deg"
+    alpha_max = "rad", "largest angle of attack", "max alpha_deg"
+    tail_clearance_min = "m", "least tail clearance", "min tail_clearance_m"
+    Y_ground_max = "m", "largest |Y| on the runway", "max_abs Y_m ground"
+    beta_max = "rad", "largest |sideslip| with airflow", "max_abs beta_deg flowing"
+    roll_max = "rad", "largest |roll|", "max_abs roll_deg"
+    P_ml_min = "N", "least left main-gear load on the runway", "min P_ml_N ground"
+    P_mr_min = "N", "least right main-gear load on the runway", "min P_mr_N ground"
+    Y_last = "m", "lateral offset at the end", "last Y_m"
+    t_last = "s", "time at the end", "last t_s"
+    decision_last = "-", "decision at the end", "last decision"
+    mass_first = "kg", "mass at the start", "first mass_kg"
+    mass_last = "kg", "mass at the end", "last mass_kg"
+    phase_last = "-", "phase of the last row (a lift-off is a change to airborne)", "last phase"
+    screen_t = "s", "time at the screen after the last lift-off", "screen t_s"
+    screen_X = "m", "distance at the screen after the last lift-off", "screen X_m"
+    screen_V = "m/s", "speed at the screen after the last lift-off", "screen V_mps"
+    air_rows = "-", "rows airborne", "count t_s air"
+    H_ref_max = "m", "largest nominal height", "max H_ref_m"
+    dH_sq = "m^2", "sum of squared height errors", "sum_sq H_m - H_ref_m"
+    dH_max = "m", "largest |height error|", "max_abs H_m - H_ref_m"
+    dV_sq = "m^2/s^2", "sum of squared speed errors", "sum_sq V_mps - V_ref_mps"
+    dV_max = "m/s", "largest |speed error|", "max_abs V_mps - V_ref_mps"
+    free_rows = "-", "rows with the pitch free", "count t_s free"
+    d_alpha_sq = (
+        "rad^2",
+        "sum of squared alpha errors, pitch free",
+        "sum_sq alpha_deg - alpha_cmd_deg free",
+    )
+    alpha_correction_max = (
+        "rad",
+        "largest |TLC alpha correction| airborne",
+        "max_abs alpha_cmd_deg - alpha_ref_deg air",
+    )
+    delta_e_max = "rad", "largest |elevator|", "max_abs delta_e_deg"
+    delta_r_max = "rad", "largest |rudder|", "max_abs delta_r_deg"
+    cond_B_a_max = "-", "largest cond(B_a) airborne", "max cond_B_a air"
+    tlc_violation_max = "-", "1 if (22)-(23) ever failed", "max tlc_violation"
+
+
+def _stat_spec(stat: Stat) -> tuple[int, int, int, int]:
+    """(reduce, column, column subtracted or -1, where) of a ``Stat`` from its key."""
+    words = str(stat.key).split()
+    reduce, column, rest = Reduce[words[0].upper()], Log[words[1]], words[2:]
+    minus = Log[rest[1]] if rest[:1] == ["-"] else -1
+    where = Where[rest[-1].upper()] if rest and rest[-1] not in Log.__members__ else Where.ALL
+    return reduce, column, minus, where
+
+
+STAT_SPEC = np.array([_stat_spec(s) for s in Stat], dtype=np.int64)
+STAT_REDUCE, STAT_COLUMN, STAT_MINUS, STAT_WHERE = range(4)  # the columns of STAT_SPEC
+N_STAT = len(Stat)
+# before the first row: extremes at their identity (+-inf: none seen), sums and counts 0, a
+# first or last value and the screen not yet (NaN)
+_IDENTITY = {Reduce.MAX: -math.inf, Reduce.MAX_ABS: -math.inf, Reduce.MIN: math.inf}
+STAT_INITIAL = np.array(
+    [
+        _IDENTITY.get(r, 0.0 if r in (Reduce.SUM_SQ, Reduce.COUNT) else math.nan)
+        for r in STAT_SPEC[:, STAT_REDUCE]
+    ]
 )
 
 

@@ -31,6 +31,7 @@ from .layout import (
 from .mpc import controller_memory
 from .recorder import record
 from .sensors import measure, measured_arrays, sample, truths
+from .statistics import accumulate
 from .turbulence import turbulence
 
 T_MIN_STEP = 1e-12  # a remainder of a step shorter than this is dropped
@@ -44,7 +45,7 @@ def _log_event(events, n_ev, j, t, x, aux):
         e = events[n_ev]
         e[EvCol.code], e[EvCol.t], e[EvCol.V], e[EvCol.X] = np.int64(j), t, aux[Aux.V], x[State.X]
         e[EvCol.Y], e[EvCol.H], e[EvCol.pitch] = x[State.Y], x[State.H], aux[Aux.pitch]
-        e[EvCol.V_air] = aux[Aux.V_air]
+        e[EvCol.V_air], e[EvCol.yaw] = aux[Aux.V_air], aux[Aux.yaw]
         return n_ev + 1
     return n_ev
 
@@ -117,15 +118,16 @@ def _control(t, tick, liftoff_now, x, aux, d, p, tab, c, tel, u, sens):
 
 
 @njit
-def _record(log, n, t, x, u, d, aux, c, tel, p, tab, sens):
+def _record(log, n, t, x, u, d, aux, c, tel, p, tab, sens, stats):
     """Log row n, the measured columns with what the sensors read now (the truth while they
-    are perfect)."""
+    are perfect), and fold it into the running statistics."""
     mem, y, _, _ = sens
     if p[Par.sens_on] == 0:
         truths(x, aux, y)
     else:
         measure(x, aux, p, tab, mem, y)
     record(log, n, t, x, u, d, aux, c, tel, p, y)
+    accumulate(stats, log[n])
 
 
 @njit
@@ -156,7 +158,7 @@ def _timed_faults(t, x, u, d, p, g, xdot, aux, events, n_ev):
 
 @njit
 def _inputs_changed(
-    t, x, u, d, p, tab, c, tel, g_before, g, xdot, aux, events, n_ev, log, n_log, sens
+    t, x, u, d, p, tab, c, tel, g_before, g, xdot, aux, events, n_ev, log, n_log, sens, stats
 ):
     """The inputs held over the coming step changed at t (a tick's commands in the ideal mode,
     the turbulence of a new step): ``g`` and ``xdot`` are evaluated again, and an event the
@@ -176,7 +178,7 @@ def _inputs_changed(
             )
         if n_log >= log.shape[0] or n_ev >= events.shape[0]:
             return n_log, n_ev, Status.log_full
-        _record(log, n_log, t, x, u, d, aux, c, tel, p, tab, sens)
+        _record(log, n_log, t, x, u, d, aux, c, tel, p, tab, sens, stats)
         n_log += 1
     return n_log, n_ev, status
 
@@ -190,7 +192,7 @@ def _finite(x):
 
 
 @njit
-def fly(x0, d0, p, tab, log, events):
+def fly(x0, d0, p, tab, log, events, stats):
     """Fly one run, brake release (or the initial state) to its end, in one compiled call.
 
     Parameters
@@ -209,6 +211,8 @@ def fly(x0, d0, p, tab, log, events):
         Filled with one row per logged step and per event, SI and radians.
     events : float64 array (rows, len(EvCol))
         Filled with the located events.
+    stats : float64 array (len(Stat),)
+        The running statistics of every row, logged or not (``recorder.statistics()``).
 
     Returns
     -------
@@ -261,7 +265,7 @@ def fly(x0, d0, p, tab, log, events):
     event_values(x, u, d, p, g0, xdot, aux)
     n_ev = _after_events(t, False, x, u, d, p, tab, c, tel, g0, xdot, aux, events, n_ev, sens)
     n_ev = _fire_negative(PASSED_AT_START, t, x, u, d, p, g0, xdot, aux, events, n_ev)[0]
-    _record(log, n_log, t, x, u, d, aux, c, tel, p, tab, sens)
+    _record(log, n_log, t, x, u, d, aux, c, tel, p, tab, sens, stats)
     n_log += 1
     for i in range(n_steps):
         t = i * dt
@@ -271,7 +275,24 @@ def fly(x0, d0, p, tab, log, events):
             g_try[:] = g0
             turbulence(i, x, u, d, p, tab, z, z_work)
             n_log, n_ev, status = _inputs_changed(
-                t, x, u, d, p, tab, c, tel, g_try, g0, xdot, aux, events, n_ev, log, n_log, sens
+                t,
+                x,
+                u,
+                d,
+                p,
+                tab,
+                c,
+                tel,
+                g_try,
+                g0,
+                xdot,
+                aux,
+                events,
+                n_ev,
+                log,
+                n_log,
+                sens,
+                stats,
             )
             if status != Status.RUNNING:
                 return n_log, n_ev, status
@@ -287,7 +308,24 @@ def fly(x0, d0, p, tab, log, events):
                 g_try[:] = g0
                 # a re-trim can unload the main gear at the tick itself
                 n_log, n_ev, status = _inputs_changed(
-                    t, x, u, d, p, tab, c, tel, g_try, g0, xdot, aux, events, n_ev, log, n_log, sens
+                    t,
+                    x,
+                    u,
+                    d,
+                    p,
+                    tab,
+                    c,
+                    tel,
+                    g_try,
+                    g0,
+                    xdot,
+                    aux,
+                    events,
+                    n_ev,
+                    log,
+                    n_log,
+                    sens,
+                    stats,
                 )
                 if status != Status.RUNNING:
                     return n_log, n_ev, status
@@ -331,7 +369,7 @@ def fly(x0, d0, p, tab, log, events):
             # a full event record would drop the next event (a lift-off among them)
             if n_log >= log.shape[0] or n_ev >= events.shape[0]:
                 return n_log, n_ev, Status.log_full
-            _record(log, n_log, t, x, u, d, aux, c, tel, p, tab, sens)
+            _record(log, n_log, t, x, u, d, aux, c, tel, p, tab, sens, stats)
             n_log += 1
             if status != Status.RUNNING:
                 return n_log, n_ev, status
@@ -348,12 +386,15 @@ def fly(x0, d0, p, tab, log, events):
             return n_log, n_ev, Status.non_finite_state
         if sensing and (i + 1) % n_ctrl == 0:  # the state of the next tick: sample it now,
             sample((i + 1) // n_ctrl, x, aux, p, tab, sens[0])  # so the log shows it there
+        # every step's row is made and folded into the statistics, so that the metrics are
+        # exact at any log rate; the next free row holds it, and only a logged one is kept
+        if n_log >= log.shape[0]:
+            return n_log, n_ev, Status.log_full
+        if sensing:
+            _record(log, n_log, (i + 1) * dt, x, u, d, aux, c, tel, p, tab, sens, stats)
+        else:  # as at the tick: not through the wrapper
+            record(log, n_log, (i + 1) * dt, x, u, d, aux, c, tel, p, truths(x, aux, sens[1]))
+            accumulate(stats, log[n_log])
         if (log_every > 0 and (i + 1) % log_every == 0) or i == n_steps - 1:
-            if n_log >= log.shape[0]:
-                return n_log, n_ev, Status.log_full
-            if sensing:
-                _record(log, n_log, (i + 1) * dt, x, u, d, aux, c, tel, p, tab, sens)
-            else:  # as at the tick: not through the wrapper
-                record(log, n_log, (i + 1) * dt, x, u, d, aux, c, tel, p, truths(x, aux, sens[1]))
             n_log += 1
     return n_log, n_ev, Status.time_limit
