@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import tomli_w
 from typer.testing import CliRunner
 
 from rlv_takeoff import simulate
@@ -121,21 +122,114 @@ def test_show_config_output_packs_the_same_from_another_folder(name, tmp_path, m
     assert _packed(*load_scenario("../a/shown.toml")) == _packed(*load_scenario(name))
 
 
-def test_show_config_fills_every_default():
-    shown = tomllib.loads(runner.invoke(app, ["show-config", "crosswind"]).stdout)
+def test_show_config_fills_every_default_and_shows_derived_values_as_comments():
+    text = runner.invoke(app, ["show-config", "crosswind"]).stdout
+    shown = tomllib.loads(text)
     sc, vehicle = load_scenario("crosswind")
     assert shown["wind"]["crosswind_mps"] == 5.0 and shown["guidance"]["period_s"] == 0.1
-    assert shown["mass"] == {"m_kg": 188769.0, "J_kgm2": list(vehicle.mass.J_kgm2)}
-    ini = shown["initial"]
-    assert ini["pitch_deg"] == 3.0 and ini["psi_V_deg"] == ini["yaw_deg"]
-    assert ini["throttle"] == sc.nominal.throttle  # closed loop
-    V_R = nose_lift_authority_speed(sc, vehicle) * sc.nominal.V_R_margin
-    assert shown["nominal"]["V_R_mps"] == V_R == design_nominal(sc, vehicle).V_R
     assert shown["vehicle"] == {"base": "default", **vehicle.model_dump(mode="json")}
-    open_loop = tomllib.loads(runner.invoke(app, ["show-config", "open-loop-takeoff"]).stdout)
-    assert open_loop["initial"]["throttle"] == 0.8 and "V_R_mps" not in open_loop["nominal"]
+    # one source: what the run derives from the inputs is a comment, never a key that would
+    # override an edited input (issue 20, item 1)
+    assert shown["mass"] == {} and "V_R_mps" not in shown["nominal"]
+    for key in ("pitch_deg", "psi_V_deg", "throttle"):
+        assert key not in shown["initial"], key
+    V_R = nose_lift_authority_speed(sc, vehicle) * sc.nominal.V_R_margin
+    assert V_R == design_nominal(sc, vehicle).V_R
+    for comment in (
+        f"# V_R_mps = {V_R!r}  (derived: nominal.V_R_margin = 1.6 x the nose-lift",
+        "# m_kg = 188769.0  (derived: vehicle.mass.m_kg",
+        "# pitch_deg = 3.0  (derived: the three-wheel attitude",
+        f"# throttle = {sc.nominal.throttle!r}  (derived: nominal.throttle",
+    ):
+        assert comment in text, comment
+    open_loop = runner.invoke(app, ["show-config", "open-loop-takeoff"]).stdout
+    assert "# throttle = 0.8  (derived: control.throttle.y[0]" in open_loop
+    assert "V_R_mps" not in open_loop
     alone = runner.invoke(app, ["show-config", "crosswind", "--vehicle"])
     assert tomllib.loads(alone.stdout)["mass"]["m_kg"] == 188769.0
+
+
+def _leaves(table, prefix):
+    """(dotted key, value) of every value in a nested table."""
+    for key, value in table.items():
+        if isinstance(value, dict):
+            yield from _leaves(value, f"{prefix}{key}.")
+        else:
+            yield f"{prefix}{key}", value
+
+
+def _moved(value):
+    """Two other values near ``value`` of its type (the first valid one is used)."""
+    if isinstance(value, bool):
+        return [not value]
+    if isinstance(value, int):
+        return [value + 1, value - 1]
+    if isinstance(value, float):
+        return [value * 1.01 if value else 0.01, value * 0.99 if value else -0.01]
+    if isinstance(value, list):
+        return [[v * 1.01 for v in value], [v * 0.99 for v in value]]
+    return {"on-off": ["fully-modulating"]}.get(value, ["quasi-modulating"])
+
+
+def _edited(text, key, value, path):
+    """The show-config ``text`` with ``key`` set to ``value``, as a user edits the file."""
+    data = tomllib.loads(text)
+    *tables, name = key.split(".")
+    table = data
+    for part in tables:
+        table = table.setdefault(part, {})
+    table[name] = value
+    path.write_text(tomli_w.dumps(data))
+    return path
+
+
+SCENARIO_EDITS = {
+    "nominal.V_R_margin": 2.0,
+    "nominal.throttle": 0.8,
+    "nominal.pitch_climb_deg": 12.0,
+    "initial.Y_m": 1.0,
+    "initial.throttle": 0.9,
+    "initial.pitch_deg": 4.0,
+    "mass.m_kg": 200000.0,
+    "uncertainty.lift": 0.95,
+    "control.pitch": "mpc",
+    "runway.length_m": 4000.0,
+    "guidance.clock": "time",
+    "wind.crosswind_mps": 3.0,
+    "decision.V1_mps": 60.0,
+}
+
+
+def test_every_vehicle_key_and_scenario_keys_edited_in_show_config_equal_set(tmp_path):
+    """Issue 20, item 1: editing the saved show-config output gives exactly the --set run (the
+    packed arrays, bit for bit), and each edit changes the run (the test cannot pass by a key
+    that does nothing)."""
+    text = runner.invoke(app, ["show-config", "nominal"]).stdout
+    base = _packed(*load_scenario("nominal"))
+    vehicle = load_scenario("nominal")[1].model_dump(mode="json")
+    edits = []
+    for key, value in _leaves(vehicle, "vehicle."):
+        if key == "vehicle.name":
+            continue
+        for moved in _moved(value):
+            try:
+                load_scenario("nominal", {key: moved})
+            except ConfigError:
+                continue
+            edits.append((key, moved))
+            break
+        else:
+            raise AssertionError(f"no valid value near {key} = {value}")
+    edits += list(SCENARIO_EDITS.items())
+    assert len(edits) > 80
+    unchanged = []
+    for key, value in edits:
+        by_set = _packed(*load_scenario("nominal", {key: value}))
+        by_file = _packed(*load_scenario(_edited(text, key, value, tmp_path / "edited.toml")))
+        assert by_file == by_set, key
+        if by_set == base:
+            unchanged.append(key)
+    assert unchanged == [], f"these keys change nothing packed: {unchanged}"
 
 
 def test_show_config_embeds_a_relative_vehicle_file(tmp_path, monkeypatch):

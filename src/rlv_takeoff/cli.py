@@ -41,7 +41,7 @@ from .envelope import (
 )
 from .field_length import CONDITIONS, field_length, summary_lines, write_field_length
 from .field_length import DEFAULT_POINTS as FIELD_POINTS
-from .nominal import DesignError, nose_lift_authority_speed
+from .nominal import DesignError, rotation_speed
 from .plots import FIGURES, draw, overview, required_scenarios
 from .report import SUMMARY_KEYS, format_value, summary_rows
 from .reproduce import (
@@ -212,6 +212,7 @@ def run(
 ) -> None:
     """Run one scenario and write its results folder. Exits 1 if the takeoff fails."""
     sc, vehicle = _load(scenario, overrides)
+    out.print(f"{sc.name}: {flown_by(sc)}")
     with _writing(out_dir, "run", force):
         try:
             result = simulate(sc, vehicle)
@@ -245,6 +246,21 @@ def run(
                 f"(results in {out_dir})"
             )
             raise typer.Exit(1)
+
+
+def flown_by(sc: Scenario) -> str:
+    """What flies ``sc``, in words: the first line of ``run``."""
+    c = sc.control
+    if c.mode == "open-loop":
+        return (
+            'open loop (control.mode = "open-loop", the default): the throttle and elevator '
+            'schedules fly it, not the guidance and control; base = "nominal" in a scenario '
+            "file starts from the paper's closed loop"
+        )
+    if c.mode == "nominal-program":
+        return 'the nominal program (control.mode = "nominal-program")'
+    attitude = ", ideal attitude" if c.attitude == "ideal" else ""
+    return f"closed loop, TLC guidance, pitch {c.pitch}, lateral {c.lateral}{attitude}"
 
 
 @app.command()
@@ -597,28 +613,75 @@ def show_config(
         bool, typer.Option("--vehicle", help="Print the resolved vehicle instead of the scenario.")
     ] = False,
 ) -> None:
-    """Print the effective, fully resolved configuration as TOML: every default filled in and
-    the vehicle embedded, so that the output runs the same from any folder."""
+    """Print the configuration as TOML: every input with its default filled in and the vehicle
+    embedded, so that the output runs the same from any folder. What the run derives from the
+    inputs (the initial pitch and throttle, the mass, V_R) is shown as comments, so that an
+    edited input is never overridden by a stale copy."""
     sc, veh = _load(scenario, overrides)
-    if not vehicle:
-        try:
-            sc = _resolved(sc, veh)
-        except DesignError as exc:
-            _fail(f"{scenario}: nominal design: {exc}")
-    data = (veh if vehicle else sc).model_dump(mode="json", exclude_none=True)
-    if not vehicle:
-        data["vehicle"] = data.pop("vehicle")  # the scenario first, the long vehicle last
-    typer.echo(tomli_w.dumps(data), nl=False)
+    if vehicle:
+        typer.echo(tomli_w.dumps(veh.model_dump(mode="json")), nl=False)
+        return
+    try:
+        derived = derived_values(sc, veh)
+    except DesignError as exc:
+        _fail(f"{scenario}: nominal design: {exc}")
+    sc = override(sc, vehicle={"base": "default", **veh.model_dump()})
+    data = sc.model_dump(mode="json", exclude_none=True)
+    data["vehicle"] = data.pop("vehicle")  # the scenario first, the long vehicle last
+    typer.echo(with_comments(tomli_w.dumps(data), derived), nl=False)
 
 
-def _resolved(sc: Scenario, veh: Vehicle) -> Scenario:
-    """``sc`` with the defaults that depend on the vehicle or the mode written out (as packed,
-    and the designed V_R of a closed loop), and ``veh`` embedded in its vehicle table."""
-    sc = override(filled(sc, veh), vehicle={"base": "default", **veh.model_dump()})
+def derived_values(sc: Scenario, veh: Vehicle) -> dict[str, tuple[Any, str]]:
+    """The values a run derives from the inputs where a key is not given: dotted key ->
+    (value, where it comes from)."""
+    full = filled(sc, veh)
+    given = {
+        "initial.pitch_deg": (
+            sc.initial.pitch_deg,
+            full.initial.pitch_deg,
+            "the three-wheel attitude, vehicle.gear.pitch_ground_deg",
+        ),
+        "initial.psi_V_deg": (sc.initial.psi_V_deg, full.initial.psi_V_deg, "initial.yaw_deg"),
+        "initial.throttle": (
+            sc.initial.throttle,
+            full.initial.throttle,
+            "control.throttle.y[0]" if sc.control.mode == "open-loop" else "nominal.throttle",
+        ),
+        "mass.m_kg": (sc.mass.m_kg, full.mass.m_kg, "vehicle.mass.m_kg"),
+        "mass.J_kgm2": (sc.mass.J_kgm2, full.mass.J_kgm2, "vehicle.mass.J_kgm2"),
+    }
     if sc.control.mode == "closed-loop" and sc.nominal.V_R_mps is None:
-        V_R = nose_lift_authority_speed(sc, veh) * sc.nominal.V_R_margin
-        sc = override(sc, nominal={"V_R_mps": V_R})
-    return sc
+        V_R = rotation_speed(sc, veh)
+        given["nominal.V_R_mps"] = (
+            None,
+            V_R,
+            f"nominal.V_R_margin = {sc.nominal.V_R_margin} x the nose-lift authority speed",
+        )
+        if sc.decision.V1_mps is None:
+            given["decision.V1_mps"] = (None, V_R, "V_R")
+    return {key: (value, why) for key, (own, value, why) in given.items() if own is None}
+
+
+def with_comments(text: str, derived: dict[str, tuple[Any, str]]) -> str:
+    """``text`` (TOML) with a comment line per derived value at the end of its table: what the
+    value is and where it comes from; set the key to fix it instead."""
+    lines = text.splitlines()
+    for key, (value, why) in derived.items():
+        table, name = key.rsplit(".", 1)
+        shown = tomli_w.dumps({"v": list(value) if isinstance(value, tuple) else value})[4:-1]
+        comment = f"# {name} = {shown}  (derived: {why}; set {name} to fix it)"
+        header = f"[{table}]"
+        if header not in lines:
+            lines += ["", header]
+        at = lines.index(header) + 1
+        while at < len(lines) and lines[at] and not lines[at].startswith("["):
+            at += 1
+        lines.insert(at, comment)
+    head = (
+        "# rlv-takeoff show-config: the inputs of the scenario, its vehicle embedded; values the "
+        "run derives from them are comments"
+    )
+    return "\n".join([head, *lines]) + "\n"
 
 
 @app.command()
