@@ -77,6 +77,19 @@ FILES = {
         {"bad.toml": '[control.throttle]\ny = "0.8"\n'},
         ["control.throttle.y"],
     ),
+    # a scenario's base (issue 20, item 16)
+    "its own base": ({"bad.toml": 'base = "bad.toml"\n'}, ["base = 'bad.toml'", "its own base"]),
+    "a base loop": (
+        {"bad.toml": 'base = "other.toml"\n', "other.toml": 'base = "bad.toml"\n'},
+        ["base", "its own base"],
+    ),
+    "a missing base": ({"bad.toml": 'base = "nope.toml"\n'}, ["nope.toml: no such file"]),
+    "an unknown built-in base": ({"bad.toml": 'base = "nominall"\n'}, ["did you mean 'nominal'"]),
+    "a number for the base": ({"bad.toml": "base = 3\n"}, ["base = 3"]),
+    "a bad key in the base": (
+        {"bad.toml": 'base = "other.toml"\n', "other.toml": "[run]\ndt = 1.0\n"},
+        ["other.toml", "run.dt: unknown key"],
+    ),
     # NaN and infinity
     "NaN": ({"bad.toml": "[initial]\nV_mps = nan\n"}, ["initial.V_mps"]),
     "infinity": ({"bad.toml": "[runway]\nlength_m = inf\n"}, ["runway.length_m"]),

@@ -80,8 +80,7 @@ def load_scenario(
     over the file before it is validated; errors name the overrides ``via`` (the CLI: "--set").
     A vehicle path in the file is taken from the file's folder, one in an override from the
     current folder; the Scenario keeps it absolute."""
-    text, origin, base_dir = _scenario_source(str(source))
-    data = _vehicle_base(_read_toml(text, origin), base_dir)
+    data, origin = _scenario_data(str(source), ())
     pairs = _pairs(overrides, via)
     for key, value in pairs:
         data = merge_tables(_vehicle_base(data), _nest(key.split("."), value))
@@ -149,6 +148,32 @@ def _pairs(overrides: Overrides, via: str) -> list[tuple[str, Any]]:
 
 def _nest(keys: list[str], value: Any) -> dict[str, Any]:
     return {keys[0]: value if len(keys) == 1 else _nest(keys[1:], value)}
+
+
+def _scenario_data(source: str, chain: tuple[str, ...]) -> tuple[dict[str, Any], str]:
+    """The tables of the scenario ``source`` (a built-in name or a TOML path) and where they
+    come from: a file's ``base`` (a built-in name or a scenario file, relative to the file's
+    folder) first, the file's own tables laid over it key by key; a based file without a
+    ``name`` is named after itself. ``chain``: the files on the way here (a loop is refused)."""
+    text, origin, base_dir = _scenario_source(source)
+    data = _vehicle_base(_read_toml(text, origin), base_dir)
+    base = data.pop("base", None)
+    if base is None:
+        return data, origin
+    if not isinstance(base, str) or not base:
+        raise ConfigError(f"{origin}: base = {base!r}: expects a built-in scenario name or a file")
+    if base_dir is not None and base not in builtin_names():
+        base = str(base_dir / base)
+    here = str(Path(source).resolve()) if base_dir is not None else source
+    if (str(Path(base).resolve()) if base_dir is not None else base) in (*chain, here):
+        raise ConfigError(f"{origin}: base = {base!r}: the scenario is its own base")
+    try:
+        under, where = _scenario_data(base, (*chain, here))
+    except ConfigError as exc:
+        raise ConfigError(f"{origin}: base: {exc}") from None
+    Scenario.checked(under, where)  # a mistake in the base names the base's file
+    own = {"name": Path(source).stem, "description": ""} if base_dir is not None else {}
+    return merge_tables(merge_tables(under, own), data), origin
 
 
 def _scenario_source(source: str) -> tuple[str, str, Path | None]:
