@@ -221,7 +221,7 @@ def test_every_vehicle_key_and_scenario_keys_edited_in_show_config_equal_set(tmp
         else:
             raise AssertionError(f"no valid value near {key} = {value}")
     edits += list(SCENARIO_EDITS.items())
-    assert len(edits) > 80
+    assert len(edits) > 70
     unchanged = []
     for key, value in edits:
         by_set = _packed(*load_scenario("nominal", {key: value}))

@@ -4,6 +4,7 @@ crash, and ``run`` exits 1 for it; Ctrl-C is one line and exit code 130."""
 
 from __future__ import annotations
 
+import json
 import tomllib
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -668,7 +669,7 @@ def with_comments(text: str, derived: dict[str, tuple[Any, str]]) -> str:
     lines = text.splitlines()
     for key, (value, why) in derived.items():
         table, name = key.rsplit(".", 1)
-        shown = tomli_w.dumps({"v": list(value) if isinstance(value, tuple) else value})[4:-1]
+        shown = json.dumps(value)  # a number, or a list of them, reads the same in TOML
         comment = f"# {name} = {shown}  (derived: {why}; set {name} to fix it)"
         header = f"[{table}]"
         if header not in lines:

@@ -259,7 +259,7 @@ def takeoff_metrics(
         "t_end_s": _stat(stats, Stat.t_last),
     }
     if closed_loop:
-        m["tlc_stability_ok"] = stats[Stat.tlc_violation_max] == 0.0 if rows else None
+        m["tlc_stability_ok"] = bool(stats[Stat.tlc_violation_max] == 0.0) if rows else None
         m.update(tracking_metrics(stats))
     return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in m.items()}
 

@@ -162,13 +162,15 @@ def _scenario_data(source: str, chain: tuple[str, ...]) -> tuple[dict[str, Any],
         return data, origin
     if not isinstance(base, str) or not base:
         raise ConfigError(f"{origin}: base = {base!r}: expects a built-in scenario name or a file")
+    path = base  # a built-in name, or a file relative to this one
     if base_dir is not None and base not in builtin_names():
-        base = str(base_dir / base)
+        if base.endswith(".toml") or (base_dir / base).exists():
+            path = str((base_dir / base).resolve())
     here = str(Path(source).resolve()) if base_dir is not None else source
-    if (str(Path(base).resolve()) if base_dir is not None else base) in (*chain, here):
+    if path in (*chain, here):
         raise ConfigError(f"{origin}: base = {base!r}: the scenario is its own base")
     try:
-        under, where = _scenario_data(base, (*chain, here))
+        under, where = _scenario_data(path, (*chain, here))
     except ConfigError as exc:
         raise ConfigError(f"{origin}: base: {exc}") from None
     Scenario.checked(under, where)  # a mistake in the base names the base's file
