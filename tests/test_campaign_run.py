@@ -75,6 +75,8 @@ def test_one_row_per_case_with_inputs_metrics_and_failures(reference):
     assert set(metrics) <= set(table.columns)
     for key, value in metrics.items():  # every metric of metrics.json, with its type
         kind = table[key].dropna().map(type).unique().tolist()
+        if isinstance(value, int) and not isinstance(value, bool) and table[key].isna().any():
+            value = float(value)  # a count with nulls (the invalid cases) reads back as float
         assert kind == [] or kind[0] is type(value) or value is None, (key, kind)
     invalid = table[table["status"] == "invalid"]
     delta = invalid["ground_effect.delta"]

@@ -39,6 +39,7 @@ LIBRARIES = ("numpy", "numba", "scipy", "pandas", "pyarrow", "pydantic")
 METRIC_COLUMNS = (*METRICS, *TRACKING, *nominal_metrics(None))
 TEXT_METRICS = ("outcome", "failure_reason", "status", "decision")
 FLAG_METRICS = ("takeoff", "success", "lifted_off", "tail_strike", "tlc_stability_ok")
+COUNT_METRICS = ("recontacts",)
 _SHARD = re.compile(r"part-(\d+)-(\d+)\.parquet")
 
 
@@ -58,7 +59,16 @@ def manifest() -> dict[str, Any]:
 def schema(inputs: dict[str, pa.DataType]) -> pa.Schema:
     """The table's columns: case, seed, the varied keys, every metric, wall_s."""
     metrics = [
-        (m, pa.string() if m in TEXT_METRICS else pa.bool_() if m in FLAG_METRICS else pa.float64())
+        (
+            m,
+            pa.string()
+            if m in TEXT_METRICS
+            else pa.bool_()
+            if m in FLAG_METRICS
+            else pa.int64()
+            if m in COUNT_METRICS
+            else pa.float64(),
+        )
         for m in METRIC_COLUMNS
     ]
     return pa.schema(
