@@ -77,3 +77,15 @@ def test_the_command_refuses_an_unknown_controller_in_one_line(tmp_path):
     )
     assert res.exit_code == 2 and "unknown lqg/mpc" in res.output
     assert not (tmp_path / "b").exists()
+
+
+@pytest.mark.parametrize("names", ["impc/mpc,impc/mpc", "mpc/mpc, impc/mpc ,mpc/mpc"])
+def test_a_controller_named_twice_is_refused_in_one_line(tmp_path, names):
+    res = CliRunner().invoke(
+        app, ["baselines", "--out", str(tmp_path / "b"), "--controllers", names]
+    )
+    lines = res.stderr.strip().splitlines()
+    assert res.exit_code == 2 and len(lines) == 1, res.output
+    twice = "mpc/mpc" if names.startswith("mpc") else "impc/mpc"
+    assert lines[0] == f"error: --controllers {names}: {twice} named more than once"
+    assert list(tmp_path.iterdir()) == []

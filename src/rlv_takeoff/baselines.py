@@ -67,7 +67,8 @@ def controllers() -> tuple[Controller, ...]:
 
 
 def select(names: str | None) -> tuple[Controller, ...]:
-    """The controllers named "pitch/lateral" (comma separated); all of them for None."""
+    """The controllers named "pitch/lateral" (comma separated, each once); all of them for
+    None."""
     known = {c.name: c for c in controllers()}
     if names is None:
         return tuple(known.values())
@@ -78,6 +79,9 @@ def select(names: str | None) -> tuple[Controller, ...]:
             f"--controllers {names}: unknown {', '.join(unknown) or 'empty list'}; "
             f"known: {', '.join(known)}"
         )
+    twice = sorted({n for n in chosen if chosen.count(n) > 1})
+    if twice:  # it would fly every case twice and count each success twice
+        raise ValueError(f"--controllers {names}: {', '.join(twice)} named more than once")
     return tuple(known[n] for n in chosen)
 
 
