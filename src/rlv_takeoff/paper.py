@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from .config import Scenario
 from .results import RunResults
 
 # The copy of the paper this project was built from carries its title, abstract and index
@@ -84,9 +85,32 @@ DEVIATIONS = (
     "The gear's roll constraint is the exact wings-level condition, not just zero roll moment "
     "(they differ by tan(pitch) times the yaw acceleration); tyre side forces (not in the "
     "paper) are modelled, as are friction smoothing at rest and a slip regularisation.",
-    "The nominal is indexed by time; re-anchoring it at lift-off was tried and cuts the "
-    "throttle at lift-off with -10 % lift, so it is off by default.",
 )
+
+# How the nominal is indexed, for each value of guidance.clock (docs/model.md §7).
+CLOCKS = {
+    "events": "the nominal is indexed by the events, not by the paper's time from brake "
+    "release: the rotation starts when the airspeed reaches V_R, the height reference restarts "
+    "at the actual lift-off and the speed reference carries on from the lift-off speed (indexed "
+    "by time, a late lift-off meets a height reference already climbing and an early one is "
+    "pulled back down)",
+    "time": "the nominal is indexed by time from brake release, as in the paper",
+}
+
+
+def deviations(clocks: dict[str, str]) -> list[str]:
+    """Where our model departs from the paper, with how the nominal of the runs was indexed
+    (``clocks``: each run's ``guidance.clock``); the default is read from the configuration."""
+    default = Scenario().guidance.clock
+    groups: dict[str, list[str]] = {}
+    for name, clock in clocks.items():
+        groups.setdefault(clock, []).append(name)
+    lines = list(DEVIATIONS)
+    for clock, names in groups.items():
+        which = "the default" if clock == default else f'the default is "{default}"'
+        runs = "" if len(groups) == 1 else f" ({', '.join(names)})"
+        lines.append(f'guidance.clock = "{clock}"{runs}, {which}: {CLOCKS[clock]}.')
+    return lines
 
 
 def _m(run: RunResults, key: str) -> float:
@@ -175,12 +199,28 @@ def _pair(r: dict[str, RunResults], names: tuple[str, str]) -> str:
     return f"Both reach {'/'.join(f'{h:.0f}' for h in sorted(H))} m. " + "; ".join(parts) + "."
 
 
+def _clock(run: RunResults) -> str:
+    """How the run's nominal was indexed (guidance.clock)."""
+    return str(run.config["scenario"]["guidance"]["clock"])
+
+
 def _fig9(r: dict[str, RunResults]) -> str:
-    shift = abs(_m(r["lift-10"], "t_liftoff_s") - _m(r["lift+10"], "t_liftoff_s"))
-    return _pair(r, ("lift-10", "lift+10")) + (
-        f" The two lift errors move the lift-off {shift:.1f} s apart; with a time-indexed "
-        "nominal that shift is what the height error is made of."
-    )
+    names = ("lift-10", "lift+10")
+    shift = abs(_m(r[names[0]], "t_liftoff_s") - _m(r[names[1]], "t_liftoff_s"))
+    clocks = {_clock(r[name]) for name in names}
+    if clocks == {"events"}:
+        why = (
+            "the height reference restarts at each run's own lift-off (guidance.clock = "
+            '"events"), so the shift itself makes no height error'
+        )
+    elif clocks == {"time"}:
+        why = (
+            'with the nominal indexed by time (guidance.clock = "time") that shift is what '
+            "the height error is made of"
+        )
+    else:
+        why = "the two were flown with different guidance.clock"
+    return _pair(r, names) + f" The two lift errors move the lift-off {shift:.1f} s apart; {why}."
 
 
 def _fig10(r: dict[str, RunResults]) -> str:
@@ -247,7 +287,9 @@ def _fig13(r: dict[str, RunResults]) -> str:
     )
 
 
-def _gust(run: RunResults) -> tuple[float, float, float]:
+def _after_crosswind_step(run: RunResults) -> tuple[float, float, float]:
+    """The largest |beta|, the time until |beta| stays below BETA_SETTLED_DEG and the largest
+    |Y|, from the crosswind's onset (a steady step at a height, not a gust) on."""
     ts, onset = run.timeseries, _event(run, "crosswind_onset")
     after = ts[ts["t_s"] > onset]
     big = after[after["beta_deg"].abs() >= BETA_SETTLED_DEG]
@@ -257,9 +299,9 @@ def _gust(run: RunResults) -> tuple[float, float, float]:
 
 def _fig14(r: dict[str, RunResults]) -> str:
     run = r["crosswind"]
-    peak, back, _ = _gust(run)
+    peak, back, _ = _after_crosswind_step(run)
     return (
-        f"The {_cfg(run, 'wind', 'crosswind_mps'):g} m/s crosswind at "
+        f"The {_cfg(run, 'wind', 'crosswind_mps'):g} m/s crosswind step at "
         f"{_cfg(run, 'wind', 'crosswind_onset_H_m'):g} m raises beta to {peak:.2f} deg; it "
         f"is back below {BETA_SETTLED_DEG} deg {back:.1f} s later and the nose crabs "
         f"{run.timeseries['yaw_deg'].iloc[-1]:.2f} deg into the wind; roll stays within "
@@ -270,14 +312,15 @@ def _fig14(r: dict[str, RunResults]) -> str:
 def _fig15(r: dict[str, RunResults]) -> str:
     run = r["crosswind"]
     X, _ = _settle(run, SETTLED)
-    _, _, Ymax = _gust(run)
+    _, _, Ymax = _after_crosswind_step(run)
     ts = run.timeseries
     Y0 = _cfg(run, "initial", "Y_m")
     return (
         f"The {Y0:g} m offset stays below {SETTLED * abs(Y0):g} m from {X:.0f} m down the "
         f"runway on (nose wheel first, the rudder taking over between "
         f"{_cfg(run, 'lateral', 'V1_mps'):g} and {_cfg(run, 'lateral', 'V2_mps'):g} m/s); "
-        f"after the gust |Y| stays below {Ymax:.2f} m, with up to "
+        f"after the crosswind step at {_cfg(run, 'wind', 'crosswind_onset_H_m'):g} m |Y| stays "
+        f"below {Ymax:.2f} m, with up to "
         f"{ts['delta_r_deg'].abs().max():.1f} deg of rudder and "
         f"{ts['delta_a_deg'].abs().max():.1f} deg of aileron; Y = "
         f"{_m(run, 'Y_final_m'):.3f} m at {_cfg(run, 'run', 'stop_at_H_m'):.0f} m."

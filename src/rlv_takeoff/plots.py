@@ -169,7 +169,7 @@ FIGURES: dict[int, FigureSpec] = {
     ),
     14: FigureSpec(
         14,
-        "Crosswind: lateral-heading angles (2 m offset, 5 m/s gust at 20 m)",
+        "Crosswind: lateral-heading angles (2 m offset, a 5 m/s crosswind step at 20 m)",
         (
             Panel(
                 "beta [deg]",

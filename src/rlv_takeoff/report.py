@@ -12,7 +12,7 @@ from pathlib import Path
 from . import __version__
 from .config import builtin_names, load_scenario
 from .config.load import default_vehicle_text
-from .paper import CLAIMS, DEVIATIONS, PAPER_CITATION, PAPER_SCENARIOS, finding, unsuccessful
+from .paper import CLAIMS, PAPER_CITATION, PAPER_SCENARIOS, deviations, finding, unsuccessful
 from .plots import ENVELOPE_FIGURES, FIGURES
 from .results import RunResults, load_results
 
@@ -136,7 +136,8 @@ def write_report(runs: dict[str, RunResults], figures: dict[int, Path], out: Pat
     if (out / BASELINES).is_dir():
         parts += ["<h2>Beyond the paper: baselines</h2>", baselines_section(out / BASELINES)]
     parts += ["<h2>Deviations from the paper</h2><ul>"]
-    parts += [f"<li>{html.escape(d)}</li>" for d in DEVIATIONS]
+    clocks = {name: run.config["scenario"]["guidance"]["clock"] for name, run in runs.items()}
+    parts += [f"<li>{html.escape(d)}</li>" for d in deviations(clocks)]
     parts += [
         "</ul>",
         "<h2>Vehicle (default), with sources</h2>",
