@@ -1,7 +1,9 @@
 """`rlv-takeoff reproduce` and `plot`: every figure and the report, drawn from the files."""
 
 import json
+import re
 import shutil
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -20,6 +22,14 @@ from rlv_takeoff.results import check_output, load_results
 pytestmark = pytest.mark.slow  # whole reproduces and campaigns
 
 runner = CliRunner()
+CLI_DOC = re.sub(r"\s+", " ", (Path(__file__).parent.parent / "docs" / "cli.md").read_text())
+
+
+def quoted(pattern: str) -> float:
+    """The number docs/cli.md quotes in ``pattern`` (its one group)."""
+    found = re.findall(pattern, CLI_DOC)
+    assert len(found) == 1, pattern
+    return float(found[0])
 
 
 @pytest.fixture(scope="module")
@@ -81,9 +91,11 @@ def test_every_figure_and_the_report_are_written(reproduced):
     )
     assert manifest["files"] == [*(f"figures/fig{n:02d}.png" for n in FIGURES), "report.html"]
     assert not list(out.parent.glob(f".{out.name}.*"))  # no staging left beside it
-    size = sum(p.stat().st_size for p in out.rglob("*") if p.is_file())
-    # the paper's 12 runs, those beyond it (about 2 MB each), the campaign, the envelope
-    assert size < 55e6, f"{size / 1e6:.0f} MB"
+    size = sum(p.stat().st_size for p in out.rglob("*") if p.is_file()) / 1e6
+    # the runs (about 2.7 MB each), the campaign, the envelope: docs/cli.md's size, within 10 %
+    # (make demo's 500 campaign cases against these 24 add rows to a table, and no run folder)
+    said = quoted(r"It takes about (\d+) MB")
+    assert abs(size - said) <= 0.1 * said, f"{size:.1f} MB, docs/cli.md says about {said:g}"
 
 
 def series_lines(ax):
@@ -204,6 +216,12 @@ def test_reduced_reproduce_still_draws_everything(tmp_path):
     assert len(list((out / "figures").glob("fig*.png"))) == len(FIGURES)
     assert (out / "report.html").is_file() and not (out / "envelope").exists()
     assert {"timeseries.csv", "nominal.csv"} <= {p.name for p in (out / "nominal").iterdir()}
+    csv = sum(p.stat().st_size for p in out.glob("*/*.csv"))
+    parquet = sum(
+        p.stat().st_size for p in out.glob("*/*.parquet") if p.with_suffix(".csv").exists()
+    )
+    said = quoted(r"about (\d+) times the size of their Parquet")
+    assert abs(csv / parquet - said) <= 0.5, f"CSV {csv / parquet:.2f} times, docs/cli.md: {said:g}"
     again = runner.invoke(app, ["reproduce", "--out", str(out), "--t-end", "5"])
     assert again.exit_code == 0, again.output  # its own folder: replaced as a whole
     assert not (out / "nominal" / "timeseries.csv").exists()
