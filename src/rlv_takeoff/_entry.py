@@ -1,5 +1,5 @@
-"""The console script ``rlv-takeoff``: a Ctrl-C while the command line is still being imported
-is one line and exit code 130, as it is later."""
+"""The console script ``rlv-takeoff``: a Ctrl-C while the command line is still being imported,
+or before its commands take over Ctrl-C, is one line and exit code 130, as it is later."""
 
 import sys
 
@@ -8,7 +8,8 @@ def main() -> None:
     """Import the command line and run it."""
     try:
         from .cli import main as cli_main
+
+        cli_main()
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         raise SystemExit(130) from None
-    cli_main()

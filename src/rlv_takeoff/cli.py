@@ -41,6 +41,7 @@ from .envelope import (
 )
 from .field_length import CONDITIONS, field_length, summary_lines, write_field_length
 from .field_length import DEFAULT_POINTS as FIELD_POINTS
+from .kernel import interruptible
 from .nominal import DesignError, nose_lift_authority_speed
 from .plots import FIGURES, draw, overview, required_scenarios
 from .report import SUMMARY_KEYS, format_value, summary_rows
@@ -64,15 +65,47 @@ from .simulate import simulate
 
 
 class _Root(TyperGroup):
-    """The command group: a Ctrl-C that escapes a command is one line too (typer would exit
-    130 silently)."""
+    """The command group: a mistake in the options or arguments of any command (campaign's
+    too, as they are parsed within this group's invocation) is one line and exit 2 like every
+    other mistake (click would print three), and a Ctrl-C that escapes a command, or comes while
+    the options are read, is one line too (typer would exit 130 silently)."""
+
+    def make_context(
+        self,
+        info_name: str | None,
+        args: list[str],
+        parent: click.Context | None = None,
+        **extra: Any,
+    ) -> click.Context:
+        with _one_line():
+            return super().make_context(info_name, args, parent, **extra)
 
     def invoke(self, ctx: click.Context) -> Any:  # typer's own copy of click
-        try:
+        with _one_line():
             return super().invoke(ctx)
-        except KeyboardInterrupt:
-            err.print("interrupted")
-            raise typer.Exit(130) from None
+
+
+@contextmanager
+def _one_line() -> Iterator[None]:
+    """Within it, a usage error is one line and exit 2, and a Ctrl-C (one during a compiled
+    call too) is "interrupted" and exit 130."""
+    try:
+        with interruptible():
+            yield
+    except click.exceptions.NoArgsIsHelpError:  # the help, shown for no arguments
+        raise
+    except click.exceptions.UsageError as exc:
+        _fail(_usage(exc))
+    except KeyboardInterrupt:
+        err.print("interrupted")
+        raise typer.Exit(130) from None
+
+
+def _usage(exc: click.exceptions.UsageError) -> str:
+    """Click's message of a usage error on one line, with the command and where its help is."""
+    message = " ".join(exc.format_message().split()).rstrip(".")
+    command = exc.ctx.command_path if exc.ctx is not None else "rlv-takeoff"
+    return f"{command}: {message[:1].lower()}{message[1:]} (see {command} --help)"
 
 
 app = typer.Typer(
@@ -178,7 +211,8 @@ def _writing(out_dir: Path, kind: str, force: bool) -> Iterator[None]:
     before = _identity(out_dir)
     try:
         check_output(out_dir, kind=kind, force=force)
-        yield
+        with interruptible():
+            yield
     except OutputPathError as exc:
         _fail(str(exc))
     except KeyboardInterrupt:

@@ -1,10 +1,13 @@
 """The boundary to the compiled loop: allocate the recorder, make the call, trim the arrays;
-and say so when the loop is about to be compiled (a first run after a change of the core)."""
+say so when the loop is about to be compiled (a first run after a change of the core); and a
+Ctrl-C during a compiled call is a KeyboardInterrupt again."""
 
 from __future__ import annotations
 
 import functools
 import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import numba
@@ -30,6 +33,19 @@ def _cached_loop() -> bool:
     return any(here.glob(f"loop.fly-*.{tag}")) or any(here.glob(f"fly-*.{tag}"))
 
 
+@contextmanager
+def interruptible() -> Iterator[None]:
+    """Raise a Ctrl-C that came during a compiled call as the KeyboardInterrupt it is: numba
+    hands back the call's result with the interrupt pending, and CPython replaces that by a
+    SystemError caused by the interrupt. A decorator too, and the boundary of every command."""
+    try:
+        yield
+    except SystemError as exc:
+        if isinstance(exc.__cause__, KeyboardInterrupt):
+            raise exc.__cause__ from None
+        raise
+
+
 @functools.cache
 def announce_compilation() -> None:
     """One line on stderr, once per process, when numba's cache holds no compiled loop kernel
@@ -45,6 +61,7 @@ def announce_compilation() -> None:
         )
 
 
+@interruptible()
 def run_packed(packed: Packed) -> tuple[np.ndarray, np.ndarray, int]:
     """Fly ``packed`` (``config.pack``): (log rows in SI and radians, event rows, status code,
     a ``layout.Status``). The recorder holds a row per step plus room for the events."""
