@@ -54,3 +54,41 @@ def test_help_and_no_arguments_still_show_the_help():
         assert "error:" not in result.output
     result = CliRunner().invoke(cli.app, ["run", "--help"])
     assert result.exit_code == 0 and "--out" in result.stdout
+
+
+# id: (the scenario file's bytes, or None for no file; words the line must contain)
+FILES = {
+    "a UTF-8 byte-order mark": (
+        b"\xef\xbb\xbf[uncertainty]\nlift = 0.95\n",
+        ["nominal.toml: invalid TOML", "starts with a UTF-8 byte-order mark: save it without"],
+    ),
+    "a built-in name as a missing file": (
+        None,
+        ["nominal.toml: no such file", "built-in scenario", ": nominal"],
+    ),
+}
+
+
+@pytest.mark.parametrize("case", sorted(FILES))
+@pytest.mark.parametrize("command", ["run", "show-config"])
+def test_a_scenario_file_mistake_says_what_to_do(case, command, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    data, words = FILES[case]
+    if data is not None:
+        (tmp_path / "nominal.toml").write_bytes(data)
+    args = [command, "nominal.toml", *(["--out", "r"] if command == "run" else [])]
+    result = CliRunner().invoke(cli.app, args)
+    lines = result.stderr.splitlines()
+    assert result.exit_code == 2 and len(lines) == 1 and lines[0].startswith("error: "), lines
+    for word in words:
+        assert word in lines[0], (word, lines[0])
+    assert result.stdout == "" and not (tmp_path / "r").exists()
+
+
+def test_a_vehicle_file_with_a_byte_order_mark_says_so(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "vehicle.toml").write_bytes(b"\xef\xbb\xbf[mass]\nm_kg = 2.0e5\n")
+    (tmp_path / "case.toml").write_text('[vehicle]\nbase = "vehicle.toml"\n')
+    result = CliRunner().invoke(cli.app, ["run", "case.toml", "--out", "r"])
+    assert result.exit_code == 2 and "byte-order mark" in result.stderr, result.output
+    assert not (tmp_path / "r").exists()

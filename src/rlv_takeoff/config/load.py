@@ -22,7 +22,12 @@ def _read_toml(text: str, origin: str) -> dict[str, Any]:
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"{origin}: invalid TOML: {exc}") from None
+        hint = (  # what some Windows editors put first
+            "; the file starts with a UTF-8 byte-order mark: save it without one"
+            if text.startswith("\ufeff")
+            else ""
+        )
+        raise ConfigError(f"{origin}: invalid TOML: {exc}{hint}") from None
 
 
 def _read_file(path: Path, what: str) -> str:
@@ -156,6 +161,10 @@ def _scenario_source(source: str) -> tuple[str, str, Path | None]:
     if source in names:
         return builtin_text(source), f"built-in scenario '{source}'", None
     path = Path(source)
+    if path.suffix == ".toml" and path.stem in names and not path.exists():
+        raise ConfigError(
+            f"{path}: no such file; for the built-in scenario, give its name: {path.stem}"
+        )
     if path.suffix == ".toml" or path.exists():
         return _read_file(path, "scenario"), str(path), path.parent
     close = difflib.get_close_matches(source, names, n=3)
