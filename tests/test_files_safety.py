@@ -4,6 +4,7 @@ Ctrl-C, the outcomes of `run`, and the note before the core is compiled."""
 import json
 import os
 import shutil
+import socket
 import subprocess
 import sys
 from pathlib import Path
@@ -17,7 +18,7 @@ import rlv_takeoff.cli as cli
 import rlv_takeoff.reproduce as reproduce
 from fake_run import COLUMNS, fake_result
 from rlv_takeoff import kernel, load_results, write_results
-from rlv_takeoff.results import MANIFEST, OutputPathError, check_output, staged
+from rlv_takeoff.results import MANIFEST, OWNER, OutputPathError, check_output, staged
 
 runner = CliRunner()
 
@@ -481,3 +482,74 @@ def test_make_clean_removes_what_the_tools_leave_in_the_checkout():
         "src/rlv_takeoff.egg-info",
     ):
         assert f" {path} " in done.stdout, path
+
+
+def fake_stage(parent: Path, name: str, owner: dict | None) -> Path:
+    """A staging folder as ``staged`` makes them, of ``owner`` (None: without the mark)."""
+    stage = parent / name
+    (stage / "nominal").mkdir(parents=True)
+    (stage / "timeseries.parquet").write_bytes(b"half of 126 MB")
+    if owner is not None:
+        (stage / OWNER).write_text(json.dumps(owner))
+    return stage
+
+
+def dead_pid() -> int:
+    done = subprocess.run(
+        [sys.executable, "-c", "import os; print(os.getpid())"],
+        check=True,
+        capture_output=True,
+        text=True,
+    )
+    return int(done.stdout)
+
+
+def test_a_staging_folder_of_a_killed_process_is_removed_by_the_next_write(tmp_path):
+    host = socket.gethostname()
+    dead, live = dead_pid(), os.getppid()
+    mine = {"tool": "rlv-takeoff", "host": host}
+    stages = {
+        "dead": fake_stage(tmp_path, ".r.staging-0123abcd", {**mine, "pid": dead}),
+        "dead, another output": fake_stage(tmp_path, ".b.staging-4567cdef", {**mine, "pid": dead}),
+        "live": fake_stage(tmp_path, ".r.staging-89abcdef", {**mine, "pid": live}),
+        "another machine": fake_stage(
+            tmp_path, ".r.staging-00000000", {**mine, "host": host + "-other", "pid": dead}
+        ),
+        "no mark": fake_stage(tmp_path, ".r.staging-11111111", None),
+        "another tool": fake_stage(
+            tmp_path, ".r.staging-22222222", {"tool": "mine", "host": host, "pid": dead}
+        ),
+        "another name": fake_stage(tmp_path, ".r.staging-old", {**mine, "pid": dead}),
+    }
+    run_folder(tmp_path / "r")
+    kept = {what for what, stage in stages.items() if stage.exists()}
+    assert kept == {"live", "another machine", "no mark", "another tool", "another name"}
+    assert OWNER not in json.loads((tmp_path / "r" / MANIFEST).read_text())["files"]
+    assert not (tmp_path / "r" / OWNER).exists()
+
+
+def test_kill_9_while_writing_leaves_a_stage_the_next_run_removes(tmp_path):
+    """A process killed while it writes its results folder, for real."""
+    code = (
+        "import sys, time, pandas as pd\n"
+        "sys.path.insert(0, sys.argv[1])\n"
+        "from fake_run import fake_result\n"
+        "from rlv_takeoff import write_results\n"
+        "def stall(*args, **kwargs):\n"
+        "    print('writing', flush=True)\n"
+        "    time.sleep(60)\n"
+        "pd.DataFrame.to_parquet = stall\n"
+        "write_results(fake_result(rows=5), sys.argv[2])\n"
+    )
+    process = subprocess.Popen(
+        [sys.executable, "-c", code, str(Path(__file__).parent), str(tmp_path / "r")],
+        stdout=subprocess.PIPE,
+        text=True,
+    )
+    assert process.stdout is not None and process.stdout.readline() == "writing\n"
+    process.kill()
+    process.wait()
+    (left,) = tmp_path.iterdir()
+    assert left.name.startswith(".r.staging-") and (left / OWNER).is_file()
+    run_folder(tmp_path / "r")
+    assert [p.name for p in tmp_path.iterdir()] == ["r"]

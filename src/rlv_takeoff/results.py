@@ -9,8 +9,10 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import secrets
 import shutil
+import socket
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -63,6 +65,10 @@ _OLD_FILES = {
 _OLD_RUN = _OLD_FILES["run"][:3]  # what every run folder holds
 # what a campaign folder (campaign/store.py) holds: its files, and run folders of kept cases
 CAMPAIGN_FILES, CAMPAIGN_RUNS = ("campaign.toml", "report.html", "runs/part-*.parquet"), "cases/*"
+# the file that marks a staging folder (``.NAME.staging-XXXXXXXX``) as this tool's and names
+# the process filling it, so that a later write can remove it once that process is gone
+OWNER = ".rlv-takeoff-staging.json"
+_STAGING = re.compile(r"\..+\.staging-[0-9a-f]{8}")
 # byte-stream split + zstd: float columns at about 60 % of snappy's size, still exact
 _PARQUET = {"compression": "zstd", "use_dictionary": False, "use_byte_stream_split": True}
 
@@ -228,6 +234,46 @@ def _sibling(out: Path, tag: str) -> Path:
     return path
 
 
+def _owner() -> dict[str, Any]:
+    return {"tool": TOOL, "host": socket.gethostname(), "pid": os.getpid()}
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OverflowError):  # another user's process; no pid at all
+        return True
+    return True
+
+
+def _abandoned(stage: Path) -> bool:
+    """Whether ``stage`` is a staging folder of this tool's whose process, on this machine,
+    is gone: named as ``staged`` names them, holding its mark."""
+    if not _STAGING.fullmatch(stage.name) or stage.is_symlink() or not stage.is_dir():
+        return False
+    try:
+        owner = json.loads((stage / OWNER).read_text())
+    except (OSError, ValueError):
+        return False
+    if not isinstance(owner, dict) or not isinstance(pid := owner.get("pid"), int):
+        return False
+    here = _owner()
+    return (
+        owner.get("tool") == here["tool"] and owner.get("host") == here["host"] and not _alive(pid)
+    )
+
+
+def remove_abandoned_stages(parent: Path) -> list[Path]:
+    """Remove the staging folders in ``parent`` left by a process that was killed while it
+    wrote (``kill -9``, a power cut) and return them; nothing else is touched."""
+    removed = [stage for stage in sorted(parent.glob(".*.staging-*")) if _abandoned(stage)]
+    for stage in removed:
+        shutil.rmtree(stage, ignore_errors=True)
+    return removed
+
+
 def _swap(stage: Path, out: Path) -> None:
     if not out.exists():
         stage.rename(out)
@@ -261,13 +307,17 @@ def staged(out: Path | str, kind: str, *, force: bool = False) -> Iterator[Path]
     """A new hidden folder beside ``out`` to fill; when the block ends it gets the manifest
     (``kind``: one of ``KINDS``, and the list of what the block wrote) and takes the place
     of ``out``, which is checked before and again at the swap (``check_output``). If the block
-    raises or is interrupted, the staging folder is removed and ``out`` is left as it was."""
+    raises or is interrupted, the staging folder is removed and ``out`` is left as it was; if
+    the process is killed, the next ``staged`` in the same folder removes it."""
     out = Path(out)
     check_output(out, kind=kind, force=force)
     out.parent.mkdir(parents=True, exist_ok=True)
+    remove_abandoned_stages(out.parent)
     stage = _sibling(out, "staging")
     try:
+        (stage / OWNER).write_text(json.dumps(_owner()) + "\n")
         yield stage
+        (stage / OWNER).unlink()  # not part of the results
         manifest = {
             "tool": TOOL,
             "kind": kind,
