@@ -248,3 +248,44 @@ def test_a_failed_write_leaves_no_folder(tmp_path, monkeypatch):
     with pytest.raises(OSError):
         write_results(r, tmp_path / "out")
     assert list(tmp_path.iterdir()) == []
+
+
+def _help(command: str, option: str) -> str:
+    import typer
+
+    group = typer.main.get_command(app)
+    (param,) = [p for p in group.commands[command].params if p.name == option]
+    return param.help
+
+
+@pytest.mark.parametrize(
+    "command", ["run", "reproduce", "envelope", "field-length", "baselines", "analyse"]
+)
+def test_the_help_of_force_names_the_other_commands_of_each(command):
+    text = _help(command, "force")
+    others = {"run", "reproduce", "envelope", "field-length", "baselines", "analyse"} - {command}
+    listed = text[text.index("(") + 1 : text.index(")")]
+    assert {name.strip(" `") for name in listed.split(",")} == others, text
+    assert "`run` or `reproduce` folder of an older version" in text
+
+
+def test_the_help_of_bench_cold_gives_the_time_of_the_announced_compilation():
+    from rlv_takeoff.kernel import COMPILE_TIME
+
+    assert COMPILE_TIME in _help("bench", "cold") and "1.5 min" in COMPILE_TIME
+
+
+@pytest.mark.parametrize("X_stop_m", [None, 2950.0])
+def test_the_table_of_run_shows_the_metrics_measured(X_stop_m, tmp_path, monkeypatch):
+    import rlv_takeoff.cli as cli
+    from fake_run import fake_result
+
+    result = fake_result(outcome="stopped")
+    result.metrics.update(t_liftoff_s=None, X_stop_m=X_stop_m, t_H_safe_s=None)
+    monkeypatch.setattr(cli, "simulate", lambda *a: result)
+    done = runner.invoke(app, ["run", "nominal", "--out", str(tmp_path / "r")])
+    assert done.exit_code == 0, done.output
+    assert "t_liftoff_s" in done.stdout and "–" in done.stdout  # the lift-off's, always
+    assert ("X_stop_m" in done.stdout) == (X_stop_m is not None)
+    assert "2950" in done.stdout or X_stop_m is None
+    assert "t_H_safe_s" not in done.stdout

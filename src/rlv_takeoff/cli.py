@@ -41,7 +41,7 @@ from .envelope import (
 )
 from .field_length import CONDITIONS, field_length, summary_lines, write_field_length
 from .field_length import DEFAULT_POINTS as FIELD_POINTS
-from .kernel import interruptible
+from .kernel import COMPILE_TIME, interruptible
 from .nominal import DesignError, nose_lift_authority_speed
 from .plots import FIGURES, draw, overview, required_scenarios
 from .report import SUMMARY_KEYS, format_value, summary_rows
@@ -54,6 +54,7 @@ from .reproduce import (
     reproduce_steps,
 )
 from .results import (
+    KINDS,
     OutputPathError,
     ResultsError,
     RunResults,
@@ -137,15 +138,16 @@ SetOption = Annotated[
         "--set vehicle.propulsion.T_max_N=2.5e6; validated like the file. Repeatable.",
     ),
 ]
-ForceOption = Annotated[
-    bool,
-    typer.Option(
-        "--force",
-        help="Also replace a results folder of the other kind (`run` or `reproduce`) "
-        "or of an older version (one without manifest.json). A folder that holds "
-        "anything this tool did not write is never replaced.",
-    ),
-]
+
+
+def _force_help(kind: str) -> str:
+    """The help of ``--force`` of the command that writes ``kind`` folders (``KINDS``)."""
+    others = ", ".join(f"`{'analyse' if k == 'analysis' else k}`" for k in KINDS if k != kind)
+    return (
+        f"Also replace a folder that another command wrote ({others}), or a `run` or "
+        "`reproduce` folder of an older version (one without manifest.json). A folder that "
+        "holds anything this tool did not write is never replaced."
+    )
 
 
 def _fail(message: str) -> NoReturn:
@@ -223,6 +225,20 @@ def _writing(out_dir: Path, kind: str, force: bool) -> Iterator[None]:
         raise typer.Exit(130) from None
 
 
+# the metrics in the table of `run`: the lift-off's always ("–" if it did not happen), the
+# others where they were measured (the stop's after a rejected takeoff, say)
+RUN_ROWS_ALWAYS = ("V_rotation_mps", "t_liftoff_s", "V_liftoff_mps", "X_liftoff_m")
+RUN_ROWS = (
+    *RUN_ROWS_ALWAYS,
+    "X_stop_m",
+    "t_H_safe_s",
+    "max_pitch_deg",
+    "max_abs_Y_ground_m",
+    "H_rms_error_m",
+    "fuel_used_kg",
+)
+
+
 @app.command()
 def run(
     scenario: ScenarioArg,
@@ -242,7 +258,7 @@ def run(
     csv: Annotated[
         bool, typer.Option("--csv/--no-csv", help="Also write the tables as CSV.")
     ] = True,
-    force: ForceOption = False,
+    force: Annotated[bool, typer.Option("--force", help=_force_help("run"))] = False,
 ) -> None:
     """Run one scenario and write its results folder. Exits 1 if the takeoff fails."""
     sc, vehicle = _load(scenario, overrides)
@@ -257,19 +273,8 @@ def run(
         table = Table(title=f"{sc.name}: {outcome}", show_header=False)
         if m.get("failure_reason"):
             table.add_row("failure_reason", m["failure_reason"])
-        for key in (
-            "V_rotation_mps",
-            "t_liftoff_s",
-            "V_liftoff_mps",
-            "X_liftoff_m",
-            "X_stop_m",
-            "t_H_safe_s",
-            "max_pitch_deg",
-            "max_abs_Y_ground_m",
-            "H_rms_error_m",
-            "fuel_used_kg",
-        ):
-            if key in m:
+        for key in RUN_ROWS:
+            if m.get(key) is not None or (key in m and key in RUN_ROWS_ALWAYS):
                 table.add_row(key, format_value(m[key]))
         out.print(table)
         out.print(f"results in {out_dir}")
@@ -328,7 +333,7 @@ def reproduce(
             "section on it: odd, at least 3 (0: none; none with --t-end).",
         ),
     ] = ENVELOPE_POINTS,
-    force: ForceOption = False,
+    force: Annotated[bool, typer.Option("--force", help=_force_help("reproduce"))] = False,
 ) -> None:
     """Reproduce the paper: every scenario, figures 7-17, a dispersion campaign, the envelope,
     a report."""
@@ -396,7 +401,7 @@ def envelope(
             "N: each run is stopped at the time limit).",
         ),
     ] = 0,
-    force: ForceOption = False,
+    force: Annotated[bool, typer.Option("--force", help=_force_help("envelope"))] = False,
 ) -> None:
     """The flight envelope: each row's key swept alone from the nominal over the range the
     takeoff must succeed over. Exits 1 if a point fails."""
@@ -463,7 +468,7 @@ def field_length_command(
         int,
         typer.Option("--points", min=3, max=41, help="V_EF values swept per runway condition."),
     ] = FIELD_POINTS,
-    force: ForceOption = False,
+    force: Annotated[bool, typer.Option("--force", help=_force_help("field-length"))] = False,
 ) -> None:
     """Takeoff field length (FAR 25.109, 25.113, 25.149(e)): accelerate-stop and accelerate-go
     distances against V1 for an engine failing at V_EF, the all-engines distance x 1.15, the
@@ -520,7 +525,7 @@ def baselines(
             help="Cases of the paper-dispersion campaign per controller.",
         ),
     ] = BASELINE_RUNS,
-    force: ForceOption = False,
+    force: Annotated[bool, typer.Option("--force", help=_force_help("baselines"))] = False,
 ) -> None:
     """The controllers side by side: every pitch and lateral law on the paper's cases, the
     ends of the envelope's rows and the first cases of paper-dispersion (docs/controllers.md)."""
@@ -566,7 +571,7 @@ def analyse(
         ),
     ] = None,
     overrides: SetOption = None,
-    force: ForceOption = False,
+    force: Annotated[bool, typer.Option("--force", help=_force_help("analysis"))] = False,
 ) -> None:
     """Loop analysis of the paper's laws along the run: gain, phase and delay margins at every
     crossing, Bode plots at the rotation, lift-off and climb, step responses
@@ -750,7 +755,7 @@ def bench(
         bool,
         typer.Option(
             "--cold/--no-cold",
-            help="Also time a first compilation with an empty cache (about a minute).",
+            help=f"Also time a first compilation with an empty cache ({COMPILE_TIME}).",
         ),
     ] = True,
     force: Annotated[

@@ -17,6 +17,8 @@ from .config import Packed
 from .core import layout as lay
 from .core.loop import fly
 
+# how long the first compilation takes: 94 s by `make bench` on the project's 2-core machine
+COMPILE_TIME = "about 1.5 min on 2 cores"
 MAX_EVENTS = 64
 _EXTRA_ROWS = 4 * MAX_EVENTS  # event rows come on top of one row per step
 
@@ -54,8 +56,7 @@ def announce_compilation() -> None:
         return
     if not _cached_loop():
         print(
-            "compiling the numerical core, once, about 1.5 min on 2 cores "
-            f"(cache: {numba.config.CACHE_DIR})",
+            f"compiling the numerical core, once, {COMPILE_TIME} (cache: {numba.config.CACHE_DIR})",
             file=sys.stderr,
             flush=True,
         )
