@@ -553,3 +553,12 @@ def test_kill_9_while_writing_leaves_a_stage_the_next_run_removes(tmp_path):
     assert left.name.startswith(".r.staging-") and (left / OWNER).is_file()
     run_folder(tmp_path / "r")
     assert [p.name for p in tmp_path.iterdir()] == ["r"]
+
+
+def test_bench_writes_nothing_without_out(tmp_path, monkeypatch, fake_bench):
+    monkeypatch.chdir(tmp_path)
+    result = runner.invoke(cli.app, ["bench", "--no-cold"])
+    assert result.exit_code == 0 and "the table" in result.stdout, result.output
+    assert list(tmp_path.iterdir()) == [] and len(fake_bench) == 1  # measured, kept nowhere
+    line = one_error_line(runner.invoke(cli.app, ["bench", "--force"]))
+    assert "--force" in line and "--out" in line and len(fake_bench) == 1

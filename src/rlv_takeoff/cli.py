@@ -737,14 +737,15 @@ def _redraw_paper(folder: Path) -> None:
 @app.command()
 def bench(
     out_file: Annotated[
-        Path,
+        Path | None,
         typer.Option(
             "--out",
             "-o",
-            help="Where to write the measurements as JSON: a new file, or one "
-            "that `bench` wrote before.",
+            help="Also write the measurements as JSON to this file: a new one, or one "
+            "that `bench` wrote before (`make bench`: benchmarks/results.json). Without it "
+            "nothing is written.",
         ),
-    ] = Path("benchmarks/results.json"),
+    ] = None,
     runs: Annotated[
         int,
         typer.Option(
@@ -764,19 +765,24 @@ def bench(
 ) -> None:
     """Measure the speed of the closed loop, side by side with JSBSim (install the `bench`
     extra for it), and print one table."""
+    if out_file is None and force:
+        _fail("--force replaces an --out file: give --out FILE.json")
     try:
-        check_bench_output(out_file, force=force)
+        if out_file is not None:
+            check_bench_output(out_file, force=force)
     except OutputPathError as exc:
         _fail(str(exc))
     with err.status("benchmarking") as status:
         results = run_benchmark(
             runs, cold=cold, progress=lambda what: status.update(f"benchmarking: {what}")
         )
+    out.print(benchmark_table(results))
+    if out_file is None:
+        return
     try:
         write_json(results, out_file)
     except OSError as exc:
         _fail(f"{out_file}: cannot write it: {exc.strerror}")
-    out.print(benchmark_table(results))
     out.print(f"measurements in {out_file}")
 
 
