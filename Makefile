@@ -27,6 +27,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench.py
 	$(BIN)/python benchmarks/campaign_bench.py
 
-clean:  # also the compiled core (docs/cli.md: the compilation cache)
-	rm -rf $(VENV) results .pytest_cache .hypothesis .ruff_cache src/rlv_takeoff.egg-info \
-		"$${XDG_CACHE_HOME:-$$HOME/.cache}/rlv_takeoff"
+clean:  # also this checkout's compiled core, not other checkouts' (docs/cli.md: the compilation cache)
+	-test ! -x $(BIN)/python || $(BIN)/python -c "from rlv_takeoff.kernel import remove_caches; remove_caches()"
+	rm -rf $(VENV) results .pytest_cache .hypothesis .ruff_cache .mypy_cache src/rlv_takeoff.egg-info \
+		src/rlv_takeoff/core/__pycache__

@@ -440,11 +440,13 @@ def test_the_compilation_is_announced_once_when_the_cache_is_empty(tmp_path, mon
     monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path))
     monkeypatch.setattr(numba.config, "DISABLE_JIT", False)
     monkeypatch.setattr(kernel.fly._cache, "_cache_path", str(tmp_path / "this_checkout"))
+    monkeypatch.setattr(kernel, "CACHE_FALLBACK", None)
     kernel.announce_compilation.cache_clear()
     kernel.announce_compilation()
     kernel.announce_compilation()
     assert capsys.readouterr().err == (
-        f"compiling the numerical core, once, about 1.5 min on 2 cores (cache: {tmp_path})\n"
+        "compiling the numerical core, once, about 1.5 min on 2 cores "
+        f"(cache: {tmp_path / 'this_checkout'})\n"
     )
 
 
@@ -479,9 +481,58 @@ def test_make_clean_removes_what_the_tools_leave_in_the_checkout():
         ".pytest_cache",
         ".hypothesis",
         ".ruff_cache",
+        ".mypy_cache",
         "src/rlv_takeoff.egg-info",
+        "src/rlv_takeoff/core/__pycache__",  # where numba would cache if nowhere else
     ):
-        assert f" {path} " in done.stdout, path
+        assert path in done.stdout.split(), path
+    # this checkout's compiled core, not the whole cache with every other checkout's
+    assert "remove_caches()" in done.stdout and 'rlv_takeoff"' not in done.stdout
+
+
+def test_make_clean_removes_only_this_checkouts_compiled_core(tmp_path, monkeypatch):
+    here = tmp_path / "numba-0.68.1-aaaa" / "core_this"
+    for folder in (
+        here,
+        tmp_path / "numba-0.68.1-aaaa" / "core_other",
+        tmp_path / "numba-0.60.0-bbbb" / "core_this",  # an older core or numba of this one
+        tmp_path / "numba-0.60.0-cccc" / "core_other",
+    ):
+        folder.mkdir(parents=True)
+        (folder / "loop.fly-124.py311.nbi").write_bytes(b"16 MB")
+    (tmp_path / "notes").mkdir()
+    monkeypatch.setattr(kernel.fly._cache, "_cache_path", str(here))
+    removed = kernel.remove_caches()
+    assert removed == [tmp_path / "numba-0.60.0-bbbb" / "core_this", here]
+    left = sorted(str(p.relative_to(tmp_path)) for p in tmp_path.glob("*/*"))
+    assert left == ["numba-0.60.0-cccc/core_other", "numba-0.68.1-aaaa/core_other"]
+    assert (tmp_path / "notes").is_dir() and not (tmp_path / "numba-0.60.0-bbbb").exists()
+
+
+def test_an_unwritable_numba_cache_dir_falls_back_to_the_default_and_says_so(tmp_path):
+    """numba itself would cache in src/rlv_takeoff/core/__pycache__, where a kernel is not
+    compiled again when another file of the core it inlines changes."""
+    afile = tmp_path / "afile"
+    afile.write_text("")
+    code = (
+        "import numba; numba.config.DISABLE_JIT = False\n"
+        "from rlv_takeoff import kernel\n"
+        "print(kernel._loop_cache())\n"
+        "kernel.announce_compilation()\n"
+    )
+    env = dict(
+        os.environ, NUMBA_CACHE_DIR=str(afile / "cache"), XDG_CACHE_HOME=str(tmp_path / "xdg")
+    )
+    env.pop("NUMBA_DISABLE_JIT", None)
+    done = subprocess.run(
+        [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
+    )
+    where = Path(done.stdout.strip())
+    assert where.parent.parent == tmp_path / "xdg" / "rlv_takeoff", where
+    assert done.stderr == (
+        "compiling the numerical core, once, about 1.5 min on 2 cores "
+        f"(cache: {where}; NUMBA_CACHE_DIR {afile / 'cache'} is not writable)\n"
+    )
 
 
 def fake_stage(parent: Path, name: str, owner: dict | None) -> Path:

@@ -4,15 +4,17 @@ Ctrl-C during a compiled call is a KeyboardInterrupt again."""
 
 from __future__ import annotations
 
+import contextlib
 import functools
+import shutil
 import sys
 from collections.abc import Iterator
-from contextlib import contextmanager
 from pathlib import Path
 
 import numba
 import numpy as np
 
+from ._jit import CACHE_FALLBACK
 from .config import Packed
 from .core import layout as lay
 from .core.loop import fly
@@ -23,19 +25,41 @@ MAX_EVENTS = 64
 _EXTRA_ROWS = 4 * MAX_EVENTS  # event rows come on top of one row per step
 
 
+def _loop_cache() -> Path | None:
+    """The folder where numba keeps the compiled loop (one per checkout in the cache, as numba
+    keys it on the source path; or wherever numba fell back to), None if numba's private
+    layout hides it."""
+    folder = getattr(getattr(fly, "_cache", None), "_cache_path", None)
+    return None if folder is None else Path(folder)
+
+
 def _cached_loop() -> bool:
     """Whether numba's cache holds the compiled loop for this Python: its index file in the
-    folder where numba looks for ``fly`` (one per checkout, as numba keys it on the source
-    path), or anywhere in the cache if numba's private layout hides that folder."""
+    folder where numba looks for ``fly``, or anywhere in the cache if that folder is hidden."""
     tag = f"py{sys.version_info.major}{sys.version_info.minor}.nbi"
-    folder = getattr(getattr(fly, "_cache", None), "_cache_path", None)
-    if folder is None:
+    here = _loop_cache()
+    if here is None:
         return any(Path(numba.config.CACHE_DIR).rglob(f"loop.fly-*.{tag}"))
-    here = Path(folder)
     return any(here.glob(f"loop.fly-*.{tag}")) or any(here.glob(f"fly-*.{tag}"))
 
 
-@contextmanager
+def remove_caches() -> list[Path]:
+    """Remove this checkout's compiled core from the cache (``make clean``) and return the
+    folders removed: its folder in the folder of every core and numba version, named as numba
+    names it by the checkout's path, and a version's folder it leaves empty. Other checkouts'
+    folders are kept."""
+    here = _loop_cache()
+    if here is None:
+        return []
+    removed = sorted(here.parent.parent.glob(f"numba-*/{here.name}"))
+    for folder in removed:
+        shutil.rmtree(folder, ignore_errors=True)
+        with contextlib.suppress(OSError):  # another checkout's folder is left in it
+            folder.parent.rmdir()
+    return removed
+
+
+@contextlib.contextmanager
 def interruptible() -> Iterator[None]:
     """Raise a Ctrl-C that came during a compiled call as the KeyboardInterrupt it is: numba
     hands back the call's result with the interrupt pending, and CPython replaces that by a
@@ -51,12 +75,15 @@ def interruptible() -> Iterator[None]:
 @functools.cache
 def announce_compilation() -> None:
     """One line on stderr, once per process, when numba's cache holds no compiled loop kernel
-    for this Python and this checkout yet (nothing when the JIT is disabled)."""
+    for this Python and this checkout yet (nothing when the JIT is disabled): where it will be
+    kept, and why not where ``NUMBA_CACHE_DIR`` says if it could not be."""
     if numba.config.DISABLE_JIT:
         return
     if not _cached_loop():
+        where = _loop_cache() or numba.config.CACHE_DIR
+        why = f"; {CACHE_FALLBACK}" if CACHE_FALLBACK else ""
         print(
-            f"compiling the numerical core, once, {COMPILE_TIME} (cache: {numba.config.CACHE_DIR})",
+            f"compiling the numerical core, once, {COMPILE_TIME} (cache: {where}{why})",
             file=sys.stderr,
             flush=True,
         )
