@@ -21,6 +21,11 @@ MISTAKES = {
     "option without its value": (["envelope", "--out"], ["'--out' requires an argument"]),
     "unknown command": (["rnu", "nominal"], ["no such command 'rnu'"]),
     "unknown root option": (["--verbose", "list"], ["no such option: --verbose"]),
+    "a controller named twice": (
+        ["baselines", "--out", "b", "--controllers", "impc/mpc,impc/mpc"],
+        ["--controllers impc/mpc,impc/mpc: impc/mpc named more than once"],
+    ),
+    "bench --force without --out": (["bench", "--force"], ["--force", "give --out"]),
     "campaign: missing argument": (["campaign", "run"], ["campaign run", "'spec'"]),
     "campaign: unknown command": (["campaign", "start", "x"], ["no such command 'start'"]),
     "campaign: bad int value": (
