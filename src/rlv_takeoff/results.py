@@ -243,7 +243,7 @@ def _alive(pid: int) -> bool:
         os.kill(pid, 0)
     except ProcessLookupError:
         return False
-    except (PermissionError, OverflowError):  # another user's process; no pid at all
+    except (OSError, OverflowError):  # another user's process, say: keep what is not known gone
         return True
     return True
 
