@@ -63,7 +63,7 @@ def report_section(out: Path | str) -> str:
     table = read_table(out)
     spec = campaign.spec
     parts = [
-        f"<h2>Campaign '{html.escape(spec.name)}'</h2>",
+        f"<h2>Campaign '{html.escape(spec.name)}': {len(table):,} cases run</h2>",
         f"<p>{html.escape(spec.description)}</p>" if spec.description else "",
         _setup(campaign, table),
     ]
@@ -200,7 +200,7 @@ def _distributions(table: pd.DataFrame) -> Figure:
         if not ok.any():
             axes[0, j].set_title(f"{label}\n(not measured)", fontsize=8)
             continue
-        bins = np.histogram_bin_edges(x[ok], bins=30)
+        bins = bin_edges(x[ok])
         axes[0, j].hist(
             [x[ok & flags], x[ok & ~flags]],
             bins=bins,
@@ -222,6 +222,18 @@ def _distributions(table: pd.DataFrame) -> Figure:
         fontsize=9,
     )
     return fig
+
+
+def bin_edges(x: np.ndarray, bins: int = 30) -> np.ndarray:
+    """``bins`` equal bins over the values ``x``, over at least a millionth of their size
+    about their middle: a metric constant but for its last digits (a failure the same in every
+    case) has a range too narrow for finite bins."""
+    lo, hi = float(x.min()), float(x.max())
+    least = 1e-6 * max(abs(lo), abs(hi)) or 1.0
+    if hi - lo < least:
+        middle = 0.5 * (lo + hi)
+        lo, hi = middle - 0.5 * least, middle + 0.5 * least
+    return np.linspace(lo, hi, bins + 1)
 
 
 def _sensitivity(campaign: Campaign, table: pd.DataFrame) -> str:
