@@ -299,3 +299,30 @@ def test_the_joint_dispersion_takes_off_in_at_least_299_of_300(tmp_path):
     table = read_table(out)
     assert len(table) == 300 and table["lifted_off"].sum() >= 299
     assert table["success"].sum() >= 299, table.loc[~table["success"], "failure_reason"]
+
+
+def test_a_finished_campaign_grows_by_resume_to_a_fresh_ones_table(tmp_path):
+    """--resume with more runs flies only the new cases; the table, campaign.toml and the kept
+    cases are those of a fresh campaign of that many runs. The kept cases and the report show
+    their progress after the cases."""
+    spec = tmp_path / "tiny.toml"
+    spec.write_text(
+        'name = "tiny"\nbase = "nominal"\nruns = 2\n[scenario.run]\nt_end_s = 0.05\n'
+        '[dispersions]\n"uncertainty.lift" = { dist = "normal", mean = 1.0, std = 0.05 }\n'
+        '[keep]\nworst = 1\nby = "max_pitch_deg"\n'
+    )
+    grown, fresh = tmp_path / "grown", tmp_path / "fresh"
+    base = ["campaign", "run", str(spec), "--workers", "1"]
+    first = runner.invoke(app, [*base, "--out", str(grown)])
+    assert first.exit_code == 0, first.output
+    assert "kept cases" in first.stderr and "report" in first.stderr
+    shards = sorted(p.name for p in (grown / "runs").iterdir())
+    result = runner.invoke(app, [*base, "--out", str(grown), "--resume", "--runs", "4"])
+    assert result.exit_code == 0, result.output
+    assert sorted(p.name for p in (grown / "runs").iterdir())[: len(shards)] == shards
+    assert runner.invoke(app, [*base, "--out", str(fresh), "--runs", "4"]).exit_code == 0
+    same(read_table(grown), read_table(fresh))
+    assert (grown / "campaign.toml").read_text() == (fresh / "campaign.toml").read_text()
+    assert sorted(p.name for p in (grown / "cases").iterdir()) == sorted(
+        p.name for p in (fresh / "cases").iterdir()
+    )

@@ -164,3 +164,16 @@ def test_a_seed_is_an_integer_that_validates_as_one(sampling):
     assert type(value) is int
     assert case_scenario(c.base, "t", 3, chunk.inputs(3)).wind.turbulence_seed == value
     assert str(input_types(c)["wind.turbulence_seed"]) == "int64"
+
+
+@pytest.mark.parametrize("sampling", ["random", "sobol", "lhs"])
+def test_a_campaign_grows_where_its_draws_do_not_depend_on_its_size(sampling):
+    """--resume with more runs: allowed where case i draws the same whatever the runs."""
+    dispersions = {"uncertainty.lift": LIFT, "wind.crosswind_mps": WIND, "runway.mu": MU}
+    small, big = (campaign(runs=n, sampling=sampling, dispersions=dispersions) for n in (20, 50))
+    prefix = [
+        np.array_equal(case_inputs(small, np.arange(20))[k], case_inputs(big, np.arange(20))[k])
+        for k in small.keys
+    ]
+    assert small.grows == all(prefix) == (sampling != "lhs")
+    assert not campaign(grid={"uncertainty.lift": [1.0, 1.1]}, runs=3).grows

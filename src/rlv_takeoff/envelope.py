@@ -17,8 +17,9 @@ import pandas as pd
 import pyarrow as pa
 
 from ._jit import core_digest
-from .campaign.execute import Chunk, Job, job_scenario, run_chunk, run_local
-from .config import Scenario, Vehicle, load_scenario
+from .campaign.effect import check_effect
+from .campaign.execute import Chunk, Job, job_scenario, nest, run_chunk, run_local
+from .config import Scenario, Vehicle, load_scenario, override
 from .config.models import Runway, Wind
 from .plots import ENVELOPE_FIGURES, EnvelopeFigure, draw_envelope
 from .report import format_value
@@ -212,7 +213,8 @@ def sweep(
     then stopped at the time limit), and return the table of ``COLUMNS``, one row per run. A
     run that fails, or whose nominal cannot be designed, or whose value is invalid, is a row
     with its reason; a row whose range end is measured on a base run that did not measure it
-    is one row ``not_swept``."""
+    is one row ``not_swept``. A row whose key changes nothing the base flies (its ends and
+    middle pack the same arrays) is a ``ConfigError`` naming it, before anything flies."""
     check_points(points)
     scenario, vehicle = load_scenario(base)
     reference = simulate(scenario, vehicle).metrics if _needs(rows) else {}
@@ -223,7 +225,10 @@ def sweep(
         if low is None:
             records.append(_not_swept(row, scenario, reference))
         else:
-            plan.append((row, low, values(low, row.high, points)))
+            xs = values(low, row.high, points)
+            context = override(scenario, **nest(row.extra))
+            check_effect(context, {row.key: [low, xs[points // 2], row.high]}, f"row {row.name}")
+            plan.append((row, low, xs))
     chunks, first = [], 0
     for row, _, xs in plan:
         columns = {row.key: xs, **{k: [v] * len(xs) for k, v in row.extra.items()}}

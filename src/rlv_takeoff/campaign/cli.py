@@ -16,6 +16,7 @@ from rich.progress import (
     Progress,
     ProgressColumn,
     Task,
+    TaskID,
     TextColumn,
     TimeElapsedColumn,
     TimeRemainingColumn,
@@ -23,7 +24,7 @@ from rich.progress import (
 from rich.text import Text
 
 from ..config import ConfigError
-from ..results import OutputPathError, write_results
+from ..results import OutputPathError, check_output, write_results
 
 campaign_app = typer.Typer(
     no_args_is_help=True,
@@ -31,7 +32,7 @@ campaign_app = typer.Typer(
     help="Monte Carlo campaigns of dispersed takeoffs (docs/campaigns.md).",
 )
 err = Console(stderr=True, highlight=False, markup=False, soft_wrap=True)
-out = Console(highlight=False, markup=False)
+out = Console(highlight=False, markup=False, soft_wrap=True)  # paths whole, never broken
 OutArg = Annotated[Path, typer.Argument(help="A campaign folder written by `campaign run`.")]
 
 
@@ -41,12 +42,54 @@ def _fail(message: str, code: int = 2) -> None:
 
 
 class _Rate(ProgressColumn):
-    """Runs per second over the whole session."""
+    """The cases' runs per second over this session, frozen once they are all done, and the
+    failures; nothing for the steps after the cases."""
 
     def render(self, task: Task) -> Text:
+        if "resumed" not in task.fields:
+            return Text("")
+        elapsed = task.finished_time if task.finished else task.elapsed
         done = task.completed - task.fields["resumed"]
-        rate = done / task.elapsed if task.elapsed else 0.0
-        return Text(f"{rate:6.1f} runs/s")
+        rate = done / elapsed if elapsed else 0.0
+        return Text(f"{rate:6.1f} runs/s {task.fields['failed']} failed")
+
+
+class _Bar:
+    """The campaign's progress: a bar of its cases, then one per step after them (the kept
+    cases, the report). Started by the first news, so that a mistake found before is one line
+    alone."""
+
+    def __init__(self) -> None:
+        self.progress = Progress(
+            TextColumn("{task.description:<10}"),
+            BarColumn(bar_width=None),  # what the other columns leave
+            MofNCompleteColumn(),
+            _Rate(),
+            TimeElapsedColumn(),
+            TextColumn("ETA"),
+            TimeRemainingColumn(),
+            console=err,
+            transient=False,
+        )
+        self.tasks: dict[str, TaskID] = {}
+
+    def cases(self, done: int, total: int, failed: int) -> None:
+        if "campaign" not in self.tasks:
+            self.progress.start()
+            self.tasks["campaign"] = self.progress.add_task(
+                "campaign", total=total, completed=done, resumed=done, failed=failed
+            )
+        self.progress.update(self.tasks["campaign"], completed=done, failed=failed)
+
+    def step(self, step: str, done: int, total: int) -> None:
+        if step not in self.tasks and total:
+            self.tasks[step] = self.progress.add_task(step, total=total)
+        if step in self.tasks:
+            self.progress.update(self.tasks[step], completed=done)
+
+    def stop(self) -> None:
+        if self.tasks:  # a progress never started prints an empty line when it stops
+            self.progress.stop()
 
 
 @campaign_app.command()
@@ -95,48 +138,25 @@ def run(
         int | None,
         typer.Option(
             min=1,
-            help="Run this many cases instead of the spec's `runs` (the first ones: case i "
-            "draws the same inputs whatever the number); not with a grid or saltelli "
+            help="Run this many cases instead of the spec's `runs` (at most 10^7), the first "
+            "ones: with random or sobol sampling case i draws the same inputs whatever the "
+            "number, and --resume grows a campaign so; not with a grid or saltelli "
             "sampling, whose size is their design.",
         ),
     ] = None,
 ) -> None:
     """Run a campaign: one row per case in OUT/runs, then the kept time series and the
     report."""
+    from . import store
     from .execute import CampaignError
     from .runner import run_campaign
-    from .spec import Campaign, load_spec, resolve
+    from .spec import Campaign, load_spec, with_runs
     from .stats import proportion, success_flags
 
-    columns = (
-        TextColumn("campaign"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        _Rate(),
-        TextColumn("{task.fields[failed]} failed"),
-        TimeElapsedColumn(),
-        TextColumn("ETA"),
-        TimeRemainingColumn(),
-    )
+    bar = _Bar()
     try:
-        source: str | Campaign = spec
-        if runs is not None:
-            loaded = load_spec(spec).spec
-            if loaded.grid or loaded.sampling == "saltelli":
-                _fail(f"--runs {runs}: {spec} sets its own size (a grid or saltelli sampling)")
-            folder = Path(spec).parent if spec.endswith(".toml") else None
-            source = resolve(loaded.model_copy(update={"runs": runs}), spec, folder)
-        with Progress(*columns, console=err, transient=False) as bar:
-            task = None
-
-            def progress(done: int, total: int, failed: int) -> None:
-                nonlocal task
-                if task is None:
-                    task = bar.add_task(
-                        "campaign", total=total, completed=done, resumed=done, failed=failed
-                    )
-                bar.update(task, completed=done, failed=failed)
-
+        source: str | Campaign = spec if runs is None else with_runs(load_spec(spec), runs)
+        try:
             table = run_campaign(
                 source,
                 out_dir,
@@ -144,16 +164,22 @@ def run(
                 scheduler=scheduler,
                 resume=resume,
                 chunk_size=chunk_size,
-                progress=progress,
+                progress=bar.cases,
+                steps=bar.step,
             )
+        finally:
+            bar.stop()
     except (ConfigError, OutputPathError) as exc:
         _fail(str(exc))
     except CampaignError as exc:
         _fail(str(exc), 1)
     except KeyboardInterrupt:
+        held = (out_dir / store.RUNS).is_dir() and store.finished(out_dir)
         err.print(
             f"interrupted: the finished chunks are in {out_dir}; add --resume to "
             "finish the campaign"
+            if held
+            else "interrupted: nothing written"
         )
         raise typer.Exit(130) from None
     flags = success_flags(table)
@@ -196,11 +222,12 @@ def rerun(
     from .runner import rerun_case
 
     try:
+        check_output(target, force=force)  # before the case flies
         result = rerun_case(out_dir, case)
         write_results(result, target, force=force, csv=False)
     except (ConfigError, OutputPathError) as exc:
         _fail(str(exc))
     m = result.metrics
     out.print(f"case {case}: {m.get('outcome')}; results in {target}")
-    if m.get("outcome") not in ("success", "completed"):
+    if m.get("outcome") == "failure":  # as `run`: a stopped rejected takeoff is safe
         _fail(f"takeoff failed: {m.get('failure_reason')} (results in {target})", 1)

@@ -12,6 +12,7 @@ import signal
 import time
 from collections import deque
 from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from functools import lru_cache
 from itertools import islice
@@ -309,13 +310,16 @@ def _died(slot: _Slot, job: Job, crashed_once: set[int], finish: Callable[[_Slot
 
 
 # ---------------------------------------------------------------------------------- dask ----
-def run_dask(job: Job, chunks: Iterator[Chunk], address: str, workers: int, done: Done) -> int:
-    """Run ``chunks`` on the dask.distributed scheduler at ``address`` ("local": a cluster of
-    ``workers`` processes on this machine, on loopback, dashboard off), a few chunks in flight
-    per worker thread. Returns the number of chunks lost to workers that died (dask retries a
-    task a few times first); their cases stay unfinished for ``--resume``."""
-    from distributed import Client, LocalCluster, as_completed
-    from distributed.scheduler import KilledWorker
+CONNECT_TIMEOUT_S = 30.0  # dask's own default
+
+
+@contextmanager
+def dask_client(address: str, workers: int) -> Iterator[Any]:
+    """A client of the dask.distributed scheduler at ``address`` ("local": a cluster of
+    ``workers`` processes on this machine, on loopback, dashboard off); a ``ConfigError`` of
+    one line if there is none to reach there, so that a campaign checks it before it writes
+    anything."""
+    from distributed import Client, LocalCluster
 
     cluster = (
         LocalCluster(
@@ -330,37 +334,51 @@ def run_dask(job: Job, chunks: Iterator[Chunk], address: str, workers: int, done
     )
     try:
         try:
-            client = Client(cluster or address)
-        except (OSError, TimeoutError) as exc:
-            raise CampaignError(f"cannot reach the dask scheduler at {address}: {exc}") from None
+            client = Client(cluster or address, timeout=CONNECT_TIMEOUT_S)
+        except (OSError, TimeoutError, ValueError, TypeError) as exc:
+            why = " ".join(str(exc).split()) or type(exc).__name__
+            raise ConfigError(
+                f"--scheduler {address}: no dask scheduler to reach there ({why}); give "
+                "tcp://HOST:PORT of a running `dask scheduler`, or 'local'"
+            ) from None
         with client:
-            shared = client.scatter(job, broadcast=True, hash=False)
-            flying: dict[str, Chunk] = {}
-            pending = as_completed()
-
-            def submit() -> None:
-                chunk = next(chunks, None)
-                if chunk is not None:
-                    future = client.submit(run_chunk, shared, chunk, pure=False)
-                    flying[future.key] = chunk
-                    pending.add(future)
-
-            for _ in range(max(4, 2 * sum(client.nthreads().values()))):
-                submit()
-            lost = 0
-            for future in pending:
-                chunk = flying.pop(future.key)
-                try:
-                    rows = future.result()
-                except KilledWorker:
-                    lost += 1
-                else:
-                    done(chunk, rows)
-                submit()
-            return lost
+            yield client
     finally:
         if cluster is not None:
             cluster.close()
+
+
+def run_dask(job: Job, chunks: Iterator[Chunk], client: Any, done: Done) -> int:
+    """Run ``chunks`` on the dask.distributed cluster of ``client`` (``dask_client``), a few
+    chunks in flight per worker thread. Returns the number of chunks lost to workers that died
+    (dask retries a task a few times first); their cases stay unfinished for ``--resume``."""
+    from distributed import as_completed
+    from distributed.scheduler import KilledWorker
+
+    shared = client.scatter(job, broadcast=True, hash=False)
+    flying: dict[str, Chunk] = {}
+    pending = as_completed()
+
+    def submit() -> None:
+        chunk = next(chunks, None)
+        if chunk is not None:
+            future = client.submit(run_chunk, shared, chunk, pure=False)
+            flying[future.key] = chunk
+            pending.add(future)
+
+    for _ in range(max(4, 2 * sum(client.nthreads().values()))):
+        submit()
+    lost = 0
+    for future in pending:
+        chunk = flying.pop(future.key)
+        try:
+            rows = future.result()
+        except KilledWorker:
+            lost += 1
+        else:
+            done(chunk, rows)
+        submit()
+    return lost
 
 
 def default_workers() -> int:

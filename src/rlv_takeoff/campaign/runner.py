@@ -4,9 +4,11 @@ again with their time series and writing the report; and re-running one case exa
 from __future__ import annotations
 
 import multiprocessing as mp
+import shutil
 import tempfile
 from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor
+from contextlib import ExitStack
 from pathlib import Path
 from typing import Any
 
@@ -19,6 +21,7 @@ from ..config import ConfigError
 from ..results import write_results
 from ..simulate import Result, simulate
 from . import store
+from .effect import check_effect
 from .execute import (
     NOT_SIMULATED,
     CampaignError,
@@ -26,6 +29,7 @@ from .execute import (
     Job,
     base_of,
     case_scenario,
+    dask_client,
     default_workers,
     limit_blas,
     run_dask,
@@ -33,10 +37,20 @@ from .execute import (
 )
 from .report import write_report
 from .sampling import case_inputs
-from .spec import Campaign, CampaignSpec, Choice, Seed, load_spec, resolve, stored_campaign
+from .spec import (
+    Campaign,
+    CampaignSpec,
+    Choice,
+    Seed,
+    load_spec,
+    resolve,
+    spread,
+    stored_campaign,
+)
 
 MAX_CHUNK = 100
 Progress = Callable[[int, int, int], None]  # (cases done, cases in all, failed so far)
+Steps = Callable[[str, int, int], None]  # (the step after the cases, done, in all)
 
 
 def job_of(campaign: Campaign) -> Job:
@@ -92,27 +106,64 @@ def run_campaign(
     resume: bool = False,
     chunk_size: int | None = None,
     progress: Progress | None = None,
+    steps: Steps | None = None,
 ) -> pd.DataFrame:
     """Run a campaign (a built-in spec name, a TOML file or a spec) into the campaign folder
     ``out`` (a temporary one if None) and return its table, one row per case. ``workers``:
     processes of this machine (default: every core), or of the local dask cluster when
     ``scheduler`` is "local"; ``scheduler``: a dask.distributed address. With ``resume`` the
-    finished chunks of ``out`` are kept and the rest is run. Raises ``ConfigError`` or
+    finished chunks of ``out`` are kept and the rest is run (a campaign whose draws do not
+    depend on its size may grow by more runs). ``progress`` hears of the cases, ``steps`` of
+    the work after them (the kept cases, the report). Everything is checked before anything
+    is written, and a start that fails leaves nothing. Raises ``ConfigError`` or
     ``OutputPathError`` for a user mistake, ``CampaignError`` if chunks were lost."""
     campaign = _campaign(spec)
-    if out is None:
-        with tempfile.TemporaryDirectory() as tmp:
-            return run_campaign(
-                campaign,
-                Path(tmp) / "campaign",
-                workers=workers,
-                scheduler=scheduler,
-                chunk_size=chunk_size,
-                progress=progress,
+    check_effect(campaign.base, spread(campaign.spec), campaign.origin)
+    with ExitStack() as stack:
+        if out is None:
+            out, resume = Path(stack.enter_context(tempfile.TemporaryDirectory())), False
+            out /= "campaign"
+        out = Path(out)
+        document = campaign.document()
+        store.check(out, document, resume=resume, grows=campaign.grows)
+        workers = workers or default_workers()
+        with ExitStack() as cluster:
+            client = cluster.enter_context(dask_client(scheduler, workers)) if scheduler else None
+            empty = out.is_dir()  # an empty folder given stays one if the start fails
+            made = store.prepare(out, document, resume=resume, grows=campaign.grows)
+            try:
+                lost = _fly(campaign, out, workers, client, chunk_size, progress)
+            except BaseException:
+                if made:
+                    store.discard(out, keep_folder=empty)
+                raise
+        if lost:
+            raise CampaignError(
+                f"{lost} chunk(s) lost to dask workers that died; run again with "
+                "--resume to finish them"
             )
-    out = Path(out)
-    store.prepare(out, campaign.document(), resume=resume)
-    workers = workers or default_workers()
+        tell = steps or _quiet
+        keep_series(campaign, out, tell)
+        tell("report", 0, 1)
+        write_report(out)
+        tell("report", 1, 1)
+        return store.read_table(out)
+
+
+def _quiet(step: str, done: int, total: int) -> None:
+    """Steps told to no one."""
+
+
+def _fly(
+    campaign: Campaign,
+    out: Path,
+    workers: int,
+    client: Any,
+    chunk_size: int | None,
+    progress: Progress | None,
+) -> int:
+    """Fly the cases no shard of ``out`` holds, on this machine's ``workers`` or the dask
+    ``client``'s cluster; the number of chunks lost to dask workers that died."""
     todo = unfinished(campaign.n_cases, store.finished(out))
     size = chunk_size or max(1, min(MAX_CHUNK, -(-campaign.n_cases // (4 * workers))))
     table_schema = store.schema(input_types(campaign))
@@ -125,19 +176,10 @@ def run_campaign(
     count.show()
     work = chunks(campaign, todo, size)
     job = job_of(campaign)
-    lost = 0
-    if scheduler:
-        lost = run_dask(job, work, scheduler, workers, done)
-    else:
-        run_local(job, work, workers, done)
-    if lost:
-        raise CampaignError(
-            f"{lost} chunk(s) lost to dask workers that died; run again with "
-            "--resume to finish them"
-        )
-    keep_series(campaign, out)
-    write_report(out)
-    return store.read_table(out)
+    if client is not None:
+        return run_dask(job, work, client, done)
+    run_local(job, work, workers, done)
+    return 0
 
 
 class _Counter:
@@ -212,16 +254,23 @@ def kept_cases(campaign: Campaign, table: pd.DataFrame) -> list[int]:
     return sorted(int(c) for c in chosen)
 
 
-def keep_series(campaign: Campaign, out: Path) -> list[Path]:
-    """Fly the kept cases again into OUT/cases/case-N/ (results folders, Parquet only); a
-    case already there is left as it is."""
+def keep_series(campaign: Campaign, out: Path, steps: Steps = _quiet) -> list[Path]:
+    """Fly the kept cases again into OUT/cases/case-N/ (results folders, Parquet only),
+    telling ``steps`` of each; a case already there is left as it is, and one that is kept no
+    more (the campaign grew) is removed, so that the folder is that of a fresh campaign."""
     keep = campaign.spec.keep
     if not (keep.failures or keep.first or keep.worst):
         return []
     columns = ["case", "success", "status", keep.by]
     table = pd.read_parquet(out / store.RUNS, columns=columns).sort_values("case")
     cases = kept_cases(campaign, table)
+    folders = {store.case_folder(out, case) for case in cases}
+    for stale in sorted((out / store.CASES).glob("case-*")):
+        if stale not in folders:
+            shutil.rmtree(stale)
     missing = [case for case in cases if not store.case_folder(out, case).exists()]
-    for case, result in rerun_cases(out, missing) if missing else ():
+    steps("kept cases", 0, len(missing))
+    for n, (case, result) in enumerate(rerun_cases(out, missing) if missing else (), 1):
         write_results(result, store.case_folder(out, case), csv=False)
+        steps("kept cases", n, len(missing))
     return [store.case_folder(out, case) for case in cases]

@@ -9,7 +9,7 @@ from __future__ import annotations
 import difflib
 import math
 import tomllib
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 from importlib import resources
 from pathlib import Path
@@ -41,7 +41,8 @@ NonNegInt = Annotated[int, Field(ge=0)]
 
 
 class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    # strict as a scenario is: a number is a number, never the text "1.0"
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, strict=True)
 
 
 class _Truncated(_Model):
@@ -70,9 +71,13 @@ class _Truncated(_Model):
             1.0 if self.max is None else float(dist.cdf(self.max)),
         )
 
-    def median(self) -> float:
+    def quantile(self, q: float) -> float:
+        """The value below which the truncated distribution holds ``q``."""
         lo, hi = self.cdf_bounds()
-        return float(self.distribution().ppf(0.5 * (lo + hi)))
+        return float(self.distribution().ppf(lo + q * (hi - lo)))
+
+    def median(self) -> float:
+        return self.quantile(0.5)
 
 
 class Normal(_Truncated):
@@ -101,7 +106,7 @@ class ScipyDist(_Truncated):
     """Any continuous distribution of scipy.stats by name, its parameters (shapes, loc, scale)
     as further keys, e.g. ``{ dist = "lognorm", s = 0.1, scale = 1.0 }``."""
 
-    model_config = ConfigDict(extra="allow", frozen=True, allow_inf_nan=False)
+    model_config = ConfigDict(extra="allow", frozen=True, allow_inf_nan=False, strict=True)
     dist: str
 
     @model_validator(mode="before")
@@ -266,6 +271,13 @@ class CampaignSpec(_Model):
             raise ValueError("nothing varies: give [dispersions] or [grid]")
         if self.runs is None and not self.grid:
             raise ValueError("runs: missing (the number of dispersed takeoffs)")
+        points = math.prod(len(v) for v in self.grid.values())
+        if points * (self.runs or 1) > MAX_RUNS:
+            sizes = " x ".join(str(len(v)) for v in self.grid.values())
+            raise ValueError(
+                f"grid: {sizes} points x {self.runs or 1} runs = "
+                f"{points * (self.runs or 1):,} cases; at most {MAX_RUNS:,}"
+            )
         seen: set[str] = set()
         for c in self.correlations:
             for key in c.keys:
@@ -317,6 +329,13 @@ class Campaign:
     def n_cases(self) -> int:
         return self.grid_points * self.runs_per_point
 
+    @property
+    def grows(self) -> bool:
+        """Whether case i draws the same inputs whatever the number of runs, so that the
+        campaign may grow by more runs: random and sobol sampling without a grid (lhs strata,
+        a Saltelli sample and the grid's points depend on the number)."""
+        return not self.spec.grid and self.spec.sampling in ("random", "sobol")
+
     @cached_property
     def base(self) -> Scenario:
         return Scenario.model_validate(self.scenario)
@@ -365,6 +384,34 @@ def resolve(spec: CampaignSpec, origin: str = "campaign", folder: Path | None = 
             except ConfigError as exc:
                 raise ConfigError(f"{origin}: {key} = {value!r}: {exc}") from None
     return campaign
+
+
+def with_runs(campaign: Campaign, runs: int) -> Campaign:
+    """``campaign`` with ``runs`` cases instead of its spec's (``--runs``): the first ones,
+    which draw the same inputs as in the whole campaign where it ``grows``."""
+    spec = campaign.spec
+    if spec.grid or spec.sampling == "saltelli":
+        raise ConfigError(
+            f"--runs {runs}: {campaign.origin} sets its own size (a grid or saltelli sampling)"
+        )
+    if not 1 <= runs <= MAX_RUNS:
+        raise ConfigError(f"--runs {runs}: give 1 to {MAX_RUNS:,} cases")
+    return replace(campaign, spec=spec.model_copy(update={"runs": runs}))
+
+
+def spread(spec: CampaignSpec) -> dict[str, list[Scalar]]:
+    """Up to three distinct values of each key the campaign varies over more than one: its
+    first grid or choice values, three seeds, or a distribution's median and quartiles."""
+    out: dict[str, list[Scalar]] = {key: list(values) for key, values in spec.grid.items()}
+    for key, d in spec.dispersions.items():
+        if isinstance(d, Choice):
+            out[key] = list(d.values)
+        elif isinstance(d, Seed):
+            out[key] = [SEED_RANGE // 2, SEED_RANGE // 4, 3 * SEED_RANGE // 4]
+        else:
+            out[key] = [d.quantile(q) for q in (0.5, 0.25, 0.75)]
+    distinct = {key: list(dict.fromkeys(values))[:3] for key, values in out.items()}
+    return {key: values for key, values in distinct.items() if len(values) > 1}
 
 
 def stored_campaign(out: Path | str) -> Campaign:

@@ -28,7 +28,7 @@ import tomli_w
 from .. import __version__
 from .._jit import core_digest
 from ..metrics import DESIGN_FAILED, takeoff_metrics
-from ..results import MANIFEST, TOOL, OutputPathError
+from ..results import MANIFEST, TOOL, OutputPathError, check_output, unwritable
 from ..simulate import COLUMNS, nominal_metrics
 
 KIND = "campaign"
@@ -84,30 +84,94 @@ def _manifest_of(folder: Path) -> dict[str, Any] | None:
     return data if isinstance(data, dict) and data.get("tool") == TOOL else None
 
 
-def prepare(out: Path, document: dict[str, Any], *, resume: bool) -> None:
-    """Make ``out`` a campaign folder for ``document`` (campaign.toml), or with ``resume``
-    accept the same campaign's folder, made by the same core and version. Anything else is an
-    ``OutputPathError`` and nothing is touched."""
-    if out.is_symlink() or (out.exists() and not out.is_dir()):
-        raise OutputPathError(f"{out}: not a folder; choose another --out")
-    held = sorted(p.name for p in out.iterdir()) if out.is_dir() else []
-    if held:
-        _check_resumable(out, document, held, resume)
+def check(out: Path, document: dict[str, Any], *, resume: bool, grows: bool = False) -> bool:
+    """Raise ``OutputPathError`` (one line) unless ``prepare`` may make ``out`` the folder of
+    ``document``: a path where ``run`` could write (``results.check_output``), an empty
+    folder, or with ``resume`` this campaign's folder, made by this core and version (with
+    ``grows``, also one of the same campaign with fewer runs). Nothing is touched. Returns
+    whether ``out`` holds a campaign already."""
+    try:
+        held = (
+            sorted(p.name for p in out.iterdir()) if out.is_dir() and not out.is_symlink() else []
+        )
+        if held:
+            why = unwritable(out / RUNS / "shard")  # the shards go there
+            if why is not None:
+                raise OutputPathError(f"{out}: {why}")
+    except OSError as exc:
+        raise OutputPathError(f"{out}: cannot look into it: {exc.strerror}") from None
+    if not held:
+        check_output(out)  # a free path or an empty folder: as for every other output
+        return False
+    _check_resumable(out, document, held, resume, grows)
+    return True
+
+
+def prepare(out: Path, document: dict[str, Any], *, resume: bool, grows: bool = False) -> bool:
+    """Make ``out`` a campaign folder for ``document`` (campaign.toml), or accept it as
+    ``check`` says; a campaign that grows gets its new campaign.toml. Anything else is an
+    ``OutputPathError`` and nothing is touched. Returns whether it made the folder."""
+    if check(out, document, resume=resume, grows=grows):
         for stale in (out / RUNS).glob(".part-*"):  # a shard whose writer was killed
             stale.unlink()
-        return
-    out.parent.mkdir(parents=True, exist_ok=True)
+        if read_document(out) != _plain(document):  # more runs: check allowed only that
+            _write_atomic(out / SPEC_FILE, tomli_w.dumps(document))
+        return False
     stage = out.parent / f".{out.name}.staging-{secrets.token_hex(4)}"
     try:
+        out.parent.mkdir(parents=True, exist_ok=True)
         (stage / RUNS).mkdir(parents=True)
         (stage / SPEC_FILE).write_text(tomli_w.dumps(document))
         (stage / MANIFEST).write_text(json.dumps(manifest(), indent=2) + "\n")
         os.replace(stage, out)  # also over an empty folder
+    except OSError as exc:
+        raise OutputPathError(f"{out}: cannot write it: {exc.strerror}") from None
     finally:
         shutil.rmtree(stage, ignore_errors=True)
+    return True
 
 
-def _check_resumable(out: Path, document: dict[str, Any], held: list[str], resume: bool) -> None:
+def discard(out: Path, *, keep_folder: bool = False) -> None:
+    """Remove a campaign folder ``prepare`` made that holds no finished chunk (its start
+    failed), so that the same command can be given again; anything else in it stays, and
+    with ``keep_folder`` the folder itself (it was given empty)."""
+    if finished(out):
+        return
+    for path in (*(out / RUNS).glob(".part-*"), out / SPEC_FILE, out / MANIFEST):
+        path.unlink(missing_ok=True)
+    for folder in (out / RUNS, *(() if keep_folder else (out,))):
+        try:
+            folder.rmdir()
+        except OSError:  # not empty: something of someone else's
+            return
+
+
+def _plain(document: dict[str, Any]) -> dict[str, Any]:
+    """``document`` as campaign.toml reads back."""
+    return tomllib.loads(tomli_w.dumps(document))
+
+
+def _write_atomic(path: Path, text: str) -> None:
+    tmp = path.with_name(f".{path.name}.{os.getpid()}")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def _differences(a: Any, b: Any, key: str = "") -> list[tuple[str, Any, Any]]:
+    """The dotted keys at which the tables ``a`` and ``b`` differ, with the two values
+    (None where a key is missing), in key order."""
+    if not (isinstance(a, dict) and isinstance(b, dict)):
+        return [] if a == b else [(key, a, b)]
+    out = []
+    for name in sorted(set(a) | set(b)):
+        part = f'"{name}"' if "." in name else name
+        out += _differences(a.get(name), b.get(name), f"{key}.{part}" if key else part)
+    return out
+
+
+def _check_resumable(
+    out: Path, document: dict[str, Any], held: list[str], resume: bool, grows: bool
+) -> None:
     found = _manifest_of(out)
     if found is None or found.get("kind") != KIND:
         what = (
@@ -129,11 +193,33 @@ def _check_resumable(out: Path, document: dict[str, Any], held: list[str], resum
                 f"{mine[key]}: its cases would not be comparable; choose "
                 "another --out"
             )
-    if read_document(out) != json.loads(json.dumps(document)):
-        raise OutputPathError(
-            f"{out}: holds a different campaign (its {SPEC_FILE} differs "
-            "from this spec); choose another --out"
+    differ = _differences(read_document(out), _plain(document))
+    if not differ:
+        return
+    key, there, here = differ[0]
+    if len(differ) == 1 and key == "runs" and isinstance(there, int) and isinstance(here, int):
+        if grows and here > there:
+            return
+        why = (
+            "a campaign grows, it never shrinks"
+            if here < there
+            else "this campaign's draws depend on its size (lhs or saltelli sampling, a grid)"
         )
+        raise OutputPathError(
+            f"{out}: holds this campaign with runs = {there}, not {here}: {why}; choose "
+            "another --out"
+        )
+    more = f" and {len(differ) - 1} more key(s)" if len(differ) > 1 else ""
+    raise OutputPathError(
+        f"{out}: holds a different campaign: its {SPEC_FILE} has {key} = {_short(there)}, "
+        f"this spec {_short(here)}{more}; choose another --out"
+    )
+
+
+def _short(value: Any) -> str:
+    """A value for a one-line message: itself if short."""
+    text = "nothing" if value is None else json.dumps(value)
+    return text if len(text) <= 40 else text[:37] + "..."
 
 
 def read_document(out: Path | str) -> dict[str, Any]:
