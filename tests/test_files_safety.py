@@ -4,6 +4,7 @@ Ctrl-C, the outcomes of `run`, and the note before the core is compiled."""
 import json
 import os
 import shutil
+import socket
 import subprocess
 import sys
 from pathlib import Path
@@ -17,7 +18,7 @@ import rlv_takeoff.cli as cli
 import rlv_takeoff.reproduce as reproduce
 from fake_run import COLUMNS, fake_result
 from rlv_takeoff import kernel, load_results, write_results
-from rlv_takeoff.results import MANIFEST, OutputPathError, check_output, staged
+from rlv_takeoff.results import MANIFEST, OWNER, OutputPathError, check_output, staged
 
 runner = CliRunner()
 
@@ -439,11 +440,13 @@ def test_the_compilation_is_announced_once_when_the_cache_is_empty(tmp_path, mon
     monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path))
     monkeypatch.setattr(numba.config, "DISABLE_JIT", False)
     monkeypatch.setattr(kernel.fly._cache, "_cache_path", str(tmp_path / "this_checkout"))
+    monkeypatch.setattr(kernel, "CACHE_FALLBACK", None)
     kernel.announce_compilation.cache_clear()
     kernel.announce_compilation()
     kernel.announce_compilation()
     assert capsys.readouterr().err == (
-        f"compiling the numerical core, once, about 1.5 min on 2 cores (cache: {tmp_path})\n"
+        "compiling the numerical core, once, about 1.5 min on 2 cores "
+        f"(cache: {tmp_path / 'this_checkout'})\n"
     )
 
 
@@ -478,6 +481,135 @@ def test_make_clean_removes_what_the_tools_leave_in_the_checkout():
         ".pytest_cache",
         ".hypothesis",
         ".ruff_cache",
+        ".mypy_cache",
         "src/rlv_takeoff.egg-info",
+        "src/rlv_takeoff/core/__pycache__",  # where numba would cache if nowhere else
     ):
-        assert f" {path} " in done.stdout, path
+        assert path in done.stdout.split(), path
+    # this checkout's compiled core, not the whole cache with every other checkout's
+    assert "remove_caches()" in done.stdout and 'rlv_takeoff"' not in done.stdout
+
+
+def test_make_clean_removes_only_this_checkouts_compiled_core(tmp_path, monkeypatch):
+    here = tmp_path / "numba-0.68.1-aaaa" / "core_this"
+    for folder in (
+        here,
+        tmp_path / "numba-0.68.1-aaaa" / "core_other",
+        tmp_path / "numba-0.60.0-bbbb" / "core_this",  # an older core or numba of this one
+        tmp_path / "numba-0.60.0-cccc" / "core_other",
+    ):
+        folder.mkdir(parents=True)
+        (folder / "loop.fly-124.py311.nbi").write_bytes(b"16 MB")
+    (tmp_path / "notes").mkdir()
+    monkeypatch.setattr(kernel.fly._cache, "_cache_path", str(here))
+    removed = kernel.remove_caches()
+    assert removed == [tmp_path / "numba-0.60.0-bbbb" / "core_this", here]
+    left = sorted(str(p.relative_to(tmp_path)) for p in tmp_path.glob("*/*"))
+    assert left == ["numba-0.60.0-cccc/core_other", "numba-0.68.1-aaaa/core_other"]
+    assert (tmp_path / "notes").is_dir() and not (tmp_path / "numba-0.60.0-bbbb").exists()
+
+
+def test_an_unwritable_numba_cache_dir_falls_back_to_the_default_and_says_so(tmp_path):
+    """numba itself would cache in src/rlv_takeoff/core/__pycache__, where a kernel is not
+    compiled again when another file of the core it inlines changes."""
+    afile = tmp_path / "afile"
+    afile.write_text("")
+    code = (
+        "import numba; numba.config.DISABLE_JIT = False\n"
+        "from rlv_takeoff import kernel\n"
+        "print(kernel._loop_cache())\n"
+        "kernel.announce_compilation()\n"
+    )
+    env = dict(
+        os.environ, NUMBA_CACHE_DIR=str(afile / "cache"), XDG_CACHE_HOME=str(tmp_path / "xdg")
+    )
+    env.pop("NUMBA_DISABLE_JIT", None)
+    done = subprocess.run(
+        [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
+    )
+    where = Path(done.stdout.strip())
+    assert where.parent.parent == tmp_path / "xdg" / "rlv_takeoff", where
+    assert done.stderr == (
+        "compiling the numerical core, once, about 1.5 min on 2 cores "
+        f"(cache: {where}; NUMBA_CACHE_DIR {afile / 'cache'} is not writable)\n"
+    )
+
+
+def fake_stage(parent: Path, name: str, owner: dict | None) -> Path:
+    """A staging folder as ``staged`` makes them, of ``owner`` (None: without the mark)."""
+    stage = parent / name
+    (stage / "nominal").mkdir(parents=True)
+    (stage / "timeseries.parquet").write_bytes(b"half of 126 MB")
+    if owner is not None:
+        (stage / OWNER).write_text(json.dumps(owner))
+    return stage
+
+
+def dead_pid() -> int:
+    done = subprocess.run(
+        [sys.executable, "-c", "import os; print(os.getpid())"],
+        check=True,
+        capture_output=True,
+        text=True,
+    )
+    return int(done.stdout)
+
+
+def test_a_staging_folder_of_a_killed_process_is_removed_by_the_next_write(tmp_path):
+    host = socket.gethostname()
+    dead, live = dead_pid(), os.getppid()
+    mine = {"tool": "rlv-takeoff", "host": host}
+    stages = {
+        "dead": fake_stage(tmp_path, ".r.staging-0123abcd", {**mine, "pid": dead}),
+        "dead, another output": fake_stage(tmp_path, ".b.staging-4567cdef", {**mine, "pid": dead}),
+        "live": fake_stage(tmp_path, ".r.staging-89abcdef", {**mine, "pid": live}),
+        "another machine": fake_stage(
+            tmp_path, ".r.staging-00000000", {**mine, "host": host + "-other", "pid": dead}
+        ),
+        "no mark": fake_stage(tmp_path, ".r.staging-11111111", None),
+        "another tool": fake_stage(
+            tmp_path, ".r.staging-22222222", {"tool": "mine", "host": host, "pid": dead}
+        ),
+        "another name": fake_stage(tmp_path, ".r.staging-old", {**mine, "pid": dead}),
+    }
+    run_folder(tmp_path / "r")
+    kept = {what for what, stage in stages.items() if stage.exists()}
+    assert kept == {"live", "another machine", "no mark", "another tool", "another name"}
+    assert OWNER not in json.loads((tmp_path / "r" / MANIFEST).read_text())["files"]
+    assert not (tmp_path / "r" / OWNER).exists()
+
+
+def test_kill_9_while_writing_leaves_a_stage_the_next_run_removes(tmp_path):
+    """A process killed while it writes its results folder, for real."""
+    code = (
+        "import sys, time, pandas as pd\n"
+        "sys.path.insert(0, sys.argv[1])\n"
+        "from fake_run import fake_result\n"
+        "from rlv_takeoff import write_results\n"
+        "def stall(*args, **kwargs):\n"
+        "    print('writing', flush=True)\n"
+        "    time.sleep(60)\n"
+        "pd.DataFrame.to_parquet = stall\n"
+        "write_results(fake_result(rows=5), sys.argv[2])\n"
+    )
+    process = subprocess.Popen(
+        [sys.executable, "-c", code, str(Path(__file__).parent), str(tmp_path / "r")],
+        stdout=subprocess.PIPE,
+        text=True,
+    )
+    assert process.stdout is not None and process.stdout.readline() == "writing\n"
+    process.kill()
+    process.wait()
+    (left,) = tmp_path.iterdir()
+    assert left.name.startswith(".r.staging-") and (left / OWNER).is_file()
+    run_folder(tmp_path / "r")
+    assert [p.name for p in tmp_path.iterdir()] == ["r"]
+
+
+def test_bench_writes_nothing_without_out(tmp_path, monkeypatch, fake_bench):
+    monkeypatch.chdir(tmp_path)
+    result = runner.invoke(cli.app, ["bench", "--no-cold"])
+    assert result.exit_code == 0 and "the table" in result.stdout, result.output
+    assert list(tmp_path.iterdir()) == [] and len(fake_bench) == 1  # measured, kept nowhere
+    line = one_error_line(runner.invoke(cli.app, ["bench", "--force"]))
+    assert "--force" in line and "--out" in line and len(fake_bench) == 1

@@ -42,6 +42,7 @@ from .envelope import (
 )
 from .field_length import CONDITIONS, field_length, summary_lines, write_field_length
 from .field_length import DEFAULT_POINTS as FIELD_POINTS
+from .kernel import COMPILE_TIME, interruptible
 from .nominal import DesignError, rotation_speed
 from .plots import FIGURES, draw, overview, required_scenarios
 from .report import SUMMARY_KEYS, format_value, summary_rows
@@ -54,6 +55,7 @@ from .reproduce import (
     reproduce_steps,
 )
 from .results import (
+    KINDS,
     OutputPathError,
     ResultsError,
     RunResults,
@@ -65,15 +67,47 @@ from .simulate import simulate
 
 
 class _Root(TyperGroup):
-    """The command group: a Ctrl-C that escapes a command is one line too (typer would exit
-    130 silently)."""
+    """The command group: a mistake in the options or arguments of any command (campaign's
+    too, as they are parsed within this group's invocation) is one line and exit 2 like every
+    other mistake (click would print three), and a Ctrl-C that escapes a command, or comes while
+    the options are read, is one line too (typer would exit 130 silently)."""
+
+    def make_context(
+        self,
+        info_name: str | None,
+        args: list[str],
+        parent: click.Context | None = None,
+        **extra: Any,
+    ) -> click.Context:
+        with _one_line():
+            return super().make_context(info_name, args, parent, **extra)
 
     def invoke(self, ctx: click.Context) -> Any:  # typer's own copy of click
-        try:
+        with _one_line():
             return super().invoke(ctx)
-        except KeyboardInterrupt:
-            err.print("interrupted")
-            raise typer.Exit(130) from None
+
+
+@contextmanager
+def _one_line() -> Iterator[None]:
+    """Within it, a usage error is one line and exit 2, and a Ctrl-C (one during a compiled
+    call too) is "interrupted" and exit 130."""
+    try:
+        with interruptible():
+            yield
+    except click.exceptions.NoArgsIsHelpError:  # the help, shown for no arguments
+        raise
+    except click.exceptions.UsageError as exc:
+        _fail(_usage(exc))
+    except KeyboardInterrupt:
+        err.print("interrupted")
+        raise typer.Exit(130) from None
+
+
+def _usage(exc: click.exceptions.UsageError) -> str:
+    """Click's message of a usage error on one line, with the command and where its help is."""
+    message = " ".join(exc.format_message().split()).rstrip(".")
+    command = exc.ctx.command_path if exc.ctx is not None else "rlv-takeoff"
+    return f"{command}: {message[:1].lower()}{message[1:]} (see {command} --help)"
 
 
 app = typer.Typer(
@@ -105,15 +139,16 @@ SetOption = Annotated[
         "--set vehicle.propulsion.T_max_N=2.5e6; validated like the file. Repeatable.",
     ),
 ]
-ForceOption = Annotated[
-    bool,
-    typer.Option(
-        "--force",
-        help="Also replace a results folder of the other kind (`run` or `reproduce`) "
-        "or of an older version (one without manifest.json). A folder that holds "
-        "anything this tool did not write is never replaced.",
-    ),
-]
+
+
+def _force_help(kind: str) -> str:
+    """The help of ``--force`` of the command that writes ``kind`` folders (``KINDS``)."""
+    others = ", ".join(f"`{'analyse' if k == 'analysis' else k}`" for k in KINDS if k != kind)
+    return (
+        f"Also replace a folder that another command wrote ({others}), or a `run` or "
+        "`reproduce` folder of an older version (one without manifest.json). A folder that "
+        "holds anything this tool did not write is never replaced."
+    )
 
 
 def _fail(message: str) -> NoReturn:
@@ -179,7 +214,8 @@ def _writing(out_dir: Path, kind: str, force: bool) -> Iterator[None]:
     before = _identity(out_dir)
     try:
         check_output(out_dir, kind=kind, force=force)
-        yield
+        with interruptible():
+            yield
     except OutputPathError as exc:
         _fail(str(exc))
     except KeyboardInterrupt:
@@ -188,6 +224,20 @@ def _writing(out_dir: Path, kind: str, force: bool) -> Iterator[None]:
         else:
             err.print(f"interrupted: nothing written; {out_dir} is unchanged")
         raise typer.Exit(130) from None
+
+
+# the metrics in the table of `run`: the lift-off's always ("–" if it did not happen), the
+# others where they were measured (the stop's after a rejected takeoff, say)
+RUN_ROWS_ALWAYS = ("V_rotation_mps", "t_liftoff_s", "V_liftoff_mps", "X_liftoff_m")
+RUN_ROWS = (
+    *RUN_ROWS_ALWAYS,
+    "X_stop_m",
+    "t_H_safe_s",
+    "max_pitch_deg",
+    "max_abs_Y_ground_m",
+    "H_rms_error_m",
+    "fuel_used_kg",
+)
 
 
 @app.command()
@@ -209,7 +259,7 @@ def run(
     csv: Annotated[
         bool, typer.Option("--csv/--no-csv", help="Also write the tables as CSV.")
     ] = True,
-    force: ForceOption = False,
+    force: Annotated[bool, typer.Option("--force", help=_force_help("run"))] = False,
 ) -> None:
     """Run one scenario and write its results folder. Exits 1 if the takeoff fails."""
     sc, vehicle = _load(scenario, overrides)
@@ -225,19 +275,8 @@ def run(
         table = Table(title=f"{sc.name}: {outcome}", show_header=False)
         if m.get("failure_reason"):
             table.add_row("failure_reason", m["failure_reason"])
-        for key in (
-            "V_rotation_mps",
-            "t_liftoff_s",
-            "V_liftoff_mps",
-            "X_liftoff_m",
-            "X_stop_m",
-            "t_H_safe_s",
-            "max_pitch_deg",
-            "max_abs_Y_ground_m",
-            "H_rms_error_m",
-            "fuel_used_kg",
-        ):
-            if key in m:
+        for key in RUN_ROWS:
+            if m.get(key) is not None or (key in m and key in RUN_ROWS_ALWAYS):
                 table.add_row(key, format_value(m[key]))
         out.print(table)
         out.print(f"results in {out_dir}")
@@ -311,7 +350,7 @@ def reproduce(
             "section on it: odd, at least 3 (0: none; none with --t-end).",
         ),
     ] = ENVELOPE_POINTS,
-    force: ForceOption = False,
+    force: Annotated[bool, typer.Option("--force", help=_force_help("reproduce"))] = False,
 ) -> None:
     """Reproduce the paper: every scenario, figures 7-17, a dispersion campaign, the envelope,
     a report."""
@@ -379,7 +418,7 @@ def envelope(
             "N: each run is stopped at the time limit).",
         ),
     ] = 0,
-    force: ForceOption = False,
+    force: Annotated[bool, typer.Option("--force", help=_force_help("envelope"))] = False,
 ) -> None:
     """The flight envelope: each row's key swept alone from the nominal over the range the
     takeoff must succeed over. Exits 1 if a point fails."""
@@ -446,7 +485,7 @@ def field_length_command(
         int,
         typer.Option("--points", min=3, max=41, help="V_EF values swept per runway condition."),
     ] = FIELD_POINTS,
-    force: ForceOption = False,
+    force: Annotated[bool, typer.Option("--force", help=_force_help("field-length"))] = False,
 ) -> None:
     """Takeoff field length (FAR 25.109, 25.113, 25.149(e)): accelerate-stop and accelerate-go
     distances against V1 for an engine failing at V_EF, the all-engines distance x 1.15, the
@@ -503,7 +542,7 @@ def baselines(
             help="Cases of the paper-dispersion campaign per controller.",
         ),
     ] = BASELINE_RUNS,
-    force: ForceOption = False,
+    force: Annotated[bool, typer.Option("--force", help=_force_help("baselines"))] = False,
 ) -> None:
     """The controllers side by side: every pitch and lateral law on the paper's cases, the
     ends of the envelope's rows and the first cases of paper-dispersion (docs/controllers.md)."""
@@ -549,7 +588,7 @@ def analyse(
         ),
     ] = None,
     overrides: SetOption = None,
-    force: ForceOption = False,
+    force: Annotated[bool, typer.Option("--force", help=_force_help("analysis"))] = False,
 ) -> None:
     """Loop analysis of the paper's laws along the run: gain, phase and delay margins at every
     crossing, Bode plots at the rotation, lift-off and climb, step responses
@@ -762,14 +801,15 @@ def _redraw_paper(folder: Path) -> None:
 @app.command()
 def bench(
     out_file: Annotated[
-        Path,
+        Path | None,
         typer.Option(
             "--out",
             "-o",
-            help="Where to write the measurements as JSON: a new file, or one "
-            "that `bench` wrote before.",
+            help="Also write the measurements as JSON to this file: a new one, or one "
+            "that `bench` wrote before (`make bench`: benchmarks/results.json). Without it "
+            "nothing is written.",
         ),
-    ] = Path("benchmarks/results.json"),
+    ] = None,
     runs: Annotated[
         int,
         typer.Option(
@@ -780,7 +820,7 @@ def bench(
         bool,
         typer.Option(
             "--cold/--no-cold",
-            help="Also time a first compilation with an empty cache (about a minute).",
+            help=f"Also time a first compilation with an empty cache ({COMPILE_TIME}).",
         ),
     ] = True,
     force: Annotated[
@@ -789,19 +829,24 @@ def bench(
 ) -> None:
     """Measure the speed of the closed loop, side by side with JSBSim (install the `bench`
     extra for it), and print one table."""
+    if out_file is None and force:
+        _fail("--force replaces an --out file: give --out FILE.json")
     try:
-        check_bench_output(out_file, force=force)
+        if out_file is not None:
+            check_bench_output(out_file, force=force)
     except OutputPathError as exc:
         _fail(str(exc))
     with err.status("benchmarking") as status:
         results = run_benchmark(
             runs, cold=cold, progress=lambda what: status.update(f"benchmarking: {what}")
         )
+    out.print(benchmark_table(results))
+    if out_file is None:
+        return
     try:
         write_json(results, out_file)
     except OSError as exc:
         _fail(f"{out_file}: cannot write it: {exc.strerror}")
-    out.print(benchmark_table(results))
     out.print(f"measurements in {out_file}")
 
 
