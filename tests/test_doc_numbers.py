@@ -48,6 +48,12 @@ def m(key: str, name: str = "nominal", **overrides: object) -> float:
     return float(metrics(name, **overrides)[key])
 
 
+def clock_gap(key: str, overrides: dict[str, float]) -> tuple[float, float, float]:
+    """``key`` on the time clock less on the events clock, then on each (events, time)."""
+    events, time = m(key, **overrides), m(key, **{**overrides, **CLOCK_TIME})
+    return time - events, events, time
+
+
 @cache
 def nominal_trajectory() -> tuple[float, ...]:
     """The designed nominal's lift-off (t, V) and its state at 500 m (t, θ, α, V)."""
@@ -160,6 +166,18 @@ QUOTES = (
     # docs/disturbances.md
     Quote(
         "docs/disturbances.md",
+        r"its first lift-off is at ([\d,]+) m instead of ([\d,]+) m, as gusts lift the vehicle "
+        r"off early, and it skips \((\d+) soft touchdowns, the metric `recontacts`\) until its "
+        r"last lift-off, the takeoff's, at ([\d,]+) m",
+        lambda: (
+            m("X_first_liftoff_m", "turbulence-moderate"),
+            m("X_liftoff_m"),
+            m("recontacts", "turbulence-moderate"),
+            m("X_liftoff_m", "turbulence-moderate"),
+        ),
+    ),
+    Quote(
+        "docs/disturbances.md",
         r"a 10 m/s headwind shortens the closed loop's ground roll from ([\d,]+) m to ([\d,]+) m "
         r"and a 10 m/s tailwind lengthens it to ([\d,]+) m",
         lambda: tuple(m("X_liftoff_m", **wind) for wind in ({}, HEAD, TAIL)),
@@ -189,21 +207,29 @@ QUOTES = (
     ),
     Quote(
         "docs/model.md",
-        r"with −22 % lift the events clock lifts off ([\d,]+) m earlier than the time clock "
-        r"\(([\d,]+) m against ([\d,]+) m\)",
+        r"with −22 % lift the events clock first leaves the runway ([\d,]+) m earlier than the "
+        r"time clock \(([\d,]+) m against ([\d,]+) m\)",
+        lambda: clock_gap("X_first_liftoff_m", {"uncertainty.lift": 0.78}),
+    ),
+    Quote(
+        "docs/model.md",
+        r"its takeoff's lift-off, the last one, is ([\d,]+) m earlier \(([\d,]+) m against "
+        r"([\d,]+) m\), and it crosses the 35 ft screen ([\d,]+) m later \(([\d,]+) m against "
+        r"([\d,]+) m\)",
         lambda: (
-            m("X_liftoff_m", **{"uncertainty.lift": 0.78, **CLOCK_TIME})
-            - m("X_liftoff_m", **{"uncertainty.lift": 0.78}),
-            m("X_liftoff_m", **{"uncertainty.lift": 0.78}),
-            m("X_liftoff_m", **{"uncertainty.lift": 0.78, **CLOCK_TIME}),
+            *clock_gap("X_liftoff_m", {"uncertainty.lift": 0.78}),
+            *(-g for g in clock_gap("X_screen_m", {"uncertainty.lift": 0.78})[:1]),
+            *clock_gap("X_screen_m", {"uncertainty.lift": 0.78})[1:],
         ),
     ),
     Quote(
         "docs/model.md",
-        r"with \+15 % mass (\d+) m earlier",
+        r"with \+15 % mass (\d+) m earlier first, (\d+) m earlier last and (\d+) m later at the "
+        r"screen",
         lambda: (
-            m("X_liftoff_m", **{"uncertainty.mass": 1.15, **CLOCK_TIME})
-            - m("X_liftoff_m", **{"uncertainty.mass": 1.15}),
+            clock_gap("X_first_liftoff_m", {"uncertainty.mass": 1.15})[0],
+            clock_gap("X_liftoff_m", {"uncertainty.mass": 1.15})[0],
+            -clock_gap("X_screen_m", {"uncertainty.mass": 1.15})[0],
         ),
         tol=5.0,  # quoted to the tens
     ),

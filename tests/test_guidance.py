@@ -216,9 +216,10 @@ def test_a_late_lift_off_raises_alpha_on_the_runway_within_the_tail_margin():
     assert alpha_cmd.max() <= p[lay.Par.pitch_runway_max] + 1e-12  # never past the margin
     margin = scenario(CLOSED).guidance.tail_margin_m
     assert r.column("tail_clearance_m")[ground].min() > 0.5 * margin
-    # the paper's clock keeps the nominal lift-off attitude: a longer ground roll
+    # the paper's clock keeps the nominal lift-off attitude: a longer roll to the first
+    # lift-off (the events clock then skips: docs/model.md §7)
     paper = _run("time", lift=0.8).metrics
-    assert paper["X_liftoff_m"] > r.metrics["X_liftoff_m"] + 300.0
+    assert paper["X_first_liftoff_m"] > r.metrics["X_first_liftoff_m"] + 300.0
 
 
 def test_the_runway_pitch_limit_leaves_the_tail_margin(setup):

@@ -263,12 +263,12 @@ def run(
 ) -> None:
     """Run one scenario and write its results folder. Exits 1 if the takeoff fails."""
     sc, vehicle = _load(scenario, overrides)
-    out.print(f"{sc.name}: {flown_by(sc)}")
     with _writing(out_dir, "run", force):
         try:
             result = simulate(sc, vehicle)
         except ConfigError as exc:  # found only once the nominal is designed (V1 above V_R)
             _fail(str(exc))
+        out.print(f"{sc.name}: {flown_by(sc)}")  # the first line: what flew it
         write_results(result, out_dir, force=force, csv=csv)
         m = result.metrics
         outcome = m.get("outcome") or ("success" if m["success"] else "failure")
