@@ -180,6 +180,14 @@ def test_an_out_in_a_read_only_folder_is_refused(tmp_path, spec):
     refused(tmp_path, ["run", str(spec), "--out", str(locked / "out")], "cannot write")
 
 
+def test_a_foreign_folder_is_one_line_without_an_empty_one_first(tmp_path, spec):
+    """The progress bar used to start first, and print an empty line when it stopped."""
+    foreign = tmp_path / "mine"
+    foreign.mkdir()
+    (foreign / "thesis.tex").write_text("years")
+    refused(tmp_path, ["run", str(spec), "--out", str(foreign)], "not a campaign folder")
+
+
 def test_too_many_cases_are_refused(tmp_path, spec):
     out = str(tmp_path / "out")
     refused(tmp_path, ["run", str(spec), "--out", out, "--runs", "10000000000"], "--runs 1000")
