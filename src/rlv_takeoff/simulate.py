@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from .config import Scenario, Vehicle, load_scenario, pack, validate_scenario
+from .config import Packed, Scenario, Vehicle, load_scenario, pack, validate_scenario
 from .config.pack import baseline_laws
 from .core import layout as lay
 from .kernel import announce_compilation, run_packed
@@ -79,18 +79,10 @@ def simulate(scenario: Scenario | str | Path, vehicle: Vehicle | None = None) ->
     scenario, vehicle = validate_scenario(scenario, vehicle)
     announce_compilation()
     closed_loop = scenario.control.mode == "closed-loop"
-    nominal = None
-    if closed_loop:
-        try:
-            nominal = cached_design(scenario, vehicle)
-        except DesignError as exc:
-            return _design_failure(scenario, vehicle, str(exc))
-    schedules = None
-    if closed_loop and nominal is not None and baseline_laws(scenario):
-        from .baseline import cached_schedules  # it linearises runs: linear imports this module
-
-        schedules = cached_schedules(scenario, vehicle, nominal)
-    packed = pack(scenario, vehicle, nominal=nominal, schedules=schedules)
+    try:
+        packed, nominal, schedules = prepare(scenario, vehicle)
+    except DesignError as exc:
+        return _design_failure(scenario, vehicle, str(exc))
     log, ev, status, stats = run_packed(packed)
     data = log * _SCALE
     columns = COLUMNS
@@ -110,6 +102,22 @@ def simulate(scenario: Scenario | str | Path, vehicle: Vehicle | None = None) ->
     return Result(
         scenario, vehicle, columns, data, events, metrics, status_name, nominal, schedules
     )
+
+
+def prepare(
+    scenario: Scenario, vehicle: Vehicle
+) -> tuple[Packed, Nominal | None, Schedules | None]:
+    """The arrays ``simulate`` flies for a validated ``scenario``, with the nominal (designed
+    for the closed loop) and a baseline law's gain tables, both cached: the run is a function
+    of these arrays alone. ``DesignError`` if no nominal can be designed."""
+    nominal = schedules = None
+    if scenario.control.mode == "closed-loop":
+        nominal = cached_design(scenario, vehicle)
+        if baseline_laws(scenario):
+            from .baseline import cached_schedules  # it linearises runs: linear imports this
+
+            schedules = cached_schedules(scenario, vehicle, nominal)
+    return pack(scenario, vehicle, nominal=nominal, schedules=schedules), nominal, schedules
 
 
 def _design_failure(scenario: Scenario, vehicle: Vehicle, reason: str) -> Result:

@@ -12,25 +12,16 @@ from typing import Any
 
 import numpy as np
 
-from ..config import ConfigError, Packed, Scenario, override, pack, validate_scenario
-from ..config.pack import baseline_laws
-from ..nominal import DesignError, cached_design
+from ..config import ConfigError, Packed, Scenario, override, validate_scenario
+from ..nominal import DesignError
+from ..simulate import prepare
 from .execute import nest
 
 
 def packed(scenario: Scenario) -> Packed:
-    """The arrays ``simulate`` flies for ``scenario``: for the closed loop with its nominal
-    designed and a baseline law's gain tables (both cached, as a campaign worker keeps them).
-    ``ConfigError`` for an invalid scenario, ``DesignError`` if no nominal can be designed."""
-    scenario, vehicle = validate_scenario(scenario)
-    nominal = schedules = None
-    if scenario.control.mode == "closed-loop":
-        nominal = cached_design(scenario, vehicle)
-        if baseline_laws(scenario):
-            from ..baseline import cached_schedules  # as simulate imports it: on first use
-
-            schedules = cached_schedules(scenario, vehicle, nominal)
-    return pack(scenario, vehicle, nominal=nominal, schedules=schedules)
+    """The arrays ``simulate`` flies for ``scenario`` (``simulate.prepare``). ``ConfigError``
+    for an invalid scenario, ``DesignError`` if no nominal can be designed."""
+    return prepare(*validate_scenario(scenario))[0]
 
 
 def _same(a: Packed, b: Packed) -> bool:
