@@ -317,6 +317,19 @@ def test_a_near_constant_metric_is_drawn(tmp_path, spec):
         assert edges[0] <= x.min() and x.max() <= edges[-1]
 
 
+def test_a_report_that_cannot_be_written_is_one_line(tmp_path, spec, monkeypatch):
+    out = campaign_folder(spec, tmp_path / "out", success=True)
+    before = snapshot(out)
+
+    def refuse(*args, **kwargs):
+        raise PermissionError(13, "Permission denied")
+
+    monkeypatch.setattr("rlv_takeoff.campaign.report.os.replace", refuse)
+    message = one_line(runner.invoke(app, ["campaign", "report", str(out)]))
+    assert "report.html: cannot write it: Permission denied" in message
+    assert snapshot(out) == before
+
+
 def test_the_report_header_states_the_cases_run(tmp_path, spec):
     spec.write_text(SPEC.replace("runs = 2", "runs = 2000"))
     out = campaign_folder(spec, tmp_path / "out", cases=5, success=True)

@@ -16,6 +16,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
+from ..results import OutputPathError
 from . import stats
 from .execute import NOT_SIMULATED
 from .spec import Campaign, stored_campaign
@@ -89,8 +90,12 @@ def write_report(out: Path | str) -> Path:
     )
     path = out / REPORT
     tmp = path.with_name(f".{REPORT}.{os.getpid()}")
-    tmp.write_text(page, encoding="utf-8")
-    os.replace(tmp, path)
+    try:
+        tmp.write_text(page, encoding="utf-8")
+        os.replace(tmp, path)
+    except OSError as exc:  # a read-only folder, a full disk: one line, nothing left
+        tmp.unlink(missing_ok=True)
+        raise OutputPathError(f"{path}: cannot write it: {exc.strerror or exc}") from None
     return path
 
 
