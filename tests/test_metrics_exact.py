@@ -67,18 +67,24 @@ def test_a_skip_reports_the_last_liftoff_and_counts_the_recontacts():
     assert clean["recontacts"] == 0 and clean["t_first_liftoff_s"] == clean["t_liftoff_s"]
 
 
-def test_a_chattering_event_grows_the_record_and_is_named_when_it_cannot():
-    """Alpha limits typed in radians make the nose wheel chatter on the runway: the record
-    grows past its first size, and a run that still fills it names the event and its count."""
+def test_a_chattering_event_grows_the_record_and_is_named_when_it_cannot(monkeypatch):
+    """Alpha limits typed in radians make the nose wheel chatter on the runway (39 lift-offs
+    and touch-downs): the record grows past its first 64 events and the run ends as it really
+    does, an overrun; a record that cannot grow names the event, its count and what to
+    check."""
     base, _ = load_scenario("nominal")
-    r = simulate(scenario(base, guidance={"alpha_limits_deg": (-0.087, 0.26)}))
-    n = len(r.events)
-    assert n > EVENTS_FIRST
-    if r.status == "log_full":
-        reason = r.metrics["failure_reason"]
-        assert n == EVENTS_MAX and "chatter" in reason and "nose_wheel" in reason, reason
-    else:
-        assert r.status != "log_full" and n < EVENTS_MAX
+    chatter = scenario(base, guidance={"alpha_limits_deg": (-0.087, 0.26)})
+    grown = simulate(chatter)
+    assert len(grown.events) > EVENTS_FIRST and grown.status == "runway_overrun"
+    monkeypatch.setattr("rlv_takeoff.kernel.EVENTS_MAX", EVENTS_FIRST)
+    full = simulate(chatter)
+    reason = full.metrics["failure_reason"]
+    assert full.status == "log_full" and len(full.events) == EVENTS_FIRST
+    assert reason.startswith(f"recorder full: {EVENTS_FIRST} events, nose_wheel_") and (
+        "times: it chatters; check the pitch command near the ground attitude: "
+        "guidance.alpha_limits_deg (degrees)" in reason
+    ), reason
+    assert EVENTS_MAX > EVENTS_FIRST
 
 
 def test_every_metric_is_declared_and_documented():
