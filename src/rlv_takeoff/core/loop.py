@@ -274,26 +274,12 @@ def fly(x0, d0, p, tab, log, events, stats):
         if turbulent and i > 0:  # before the tick: the controllers measure the air it moves
             g_try[:] = g0
             turbulence(i, x, u, d, p, tab, z, z_work)
+            # fmt: off
             n_log, n_ev, status = _inputs_changed(
-                t,
-                x,
-                u,
-                d,
-                p,
-                tab,
-                c,
-                tel,
-                g_try,
-                g0,
-                xdot,
-                aux,
-                events,
-                n_ev,
-                log,
-                n_log,
-                sens,
-                stats,
+                t, x, u, d, p, tab, c, tel, g_try, g0, xdot, aux, events, n_ev,
+                log, n_log, sens, stats,
             )
+            # fmt: on
             if status != Status.RUNNING:
                 return n_log, n_ev, status
         if i % n_ctrl == 0 and i > 0:
@@ -307,26 +293,12 @@ def fly(x0, d0, p, tab, log, events, stats):
                 n_ev = _ideal_rotation(t, x, u, d, p, aux, events, n_ev)
                 g_try[:] = g0
                 # a re-trim can unload the main gear at the tick itself
+                # fmt: off
                 n_log, n_ev, status = _inputs_changed(
-                    t,
-                    x,
-                    u,
-                    d,
-                    p,
-                    tab,
-                    c,
-                    tel,
-                    g_try,
-                    g0,
-                    xdot,
-                    aux,
-                    events,
-                    n_ev,
-                    log,
-                    n_log,
-                    sens,
-                    stats,
+                    t, x, u, d, p, tab, c, tel, g_try, g0, xdot, aux, events, n_ev,
+                    log, n_log, sens, stats,
                 )
+                # fmt: on
                 if status != Status.RUNNING:
                     return n_log, n_ev, status
         h = dt
