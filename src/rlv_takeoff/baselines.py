@@ -17,8 +17,8 @@ from matplotlib.figure import Figure
 
 from .config import Scenario, Vehicle, load_scenario, override
 from .config.models import Control
+from .core.layout import BETA_MIN_AIRSPEED_MPS
 from .envelope import ROWS, values
-from .metrics import BETA_MIN_AIRSPEED_MPS
 from .paper import PAPER_SCENARIOS
 from .results import staged
 from .simulate import Result, simulate

@@ -18,7 +18,7 @@ from matplotlib.figure import Figure
 from scipy.optimize import brentq
 
 from .config import Scenario, Vehicle, override
-from .metrics import SCREEN_HEIGHT_M
+from .core.layout import SCREEN_HEIGHT_M
 from .results import staged
 from .simulate import Result, simulate
 

@@ -28,8 +28,6 @@ from .core.layout import (
     Stat,
 )
 
-__all__ = ["BETA_MIN_AIRSPEED_MPS", "SCREEN_HEIGHT_M"]
-
 FAILURES = {
     "tail_strike": "tail strike",
     "runway_excursion": "runway excursion",

@@ -839,7 +839,7 @@ BETA_MIN_AIRSPEED_MPS = 20.0  # below this the sideslip of a slow vehicle means 
 
 
 class Reduce(IntEnum):
-    """How a ``Stat`` folds the rows it sees (``RMS``: a sum of squares beside a ``COUNT``)."""
+    """How a ``Stat`` folds the rows it sees (an rms is a ``SUM_SQ`` over a ``COUNT``)."""
 
     MAX = 0
     MIN = 1
@@ -863,7 +863,7 @@ class Where(IntEnum):
 
 
 class Stat(Table):
-    """What the loop keeps of every row it produces, logged or not (``recorder.accumulate``):
+    """What the loop keeps of every row it produces, logged or not (``statistics.accumulate``):
     the metrics' extremes, sums and crossings are exact at any log rate. A member's key is
     ``"reduce column [- column] [where]"`` of ``Reduce``, ``Log`` and ``Where`` (lower case)."""
 
@@ -882,7 +882,6 @@ class Stat(Table):
     mass_first = "kg", "mass at the start", "first mass_kg"
     mass_last = "kg", "mass at the end", "last mass_kg"
     phase_last = "-", "phase of the last row (a lift-off is a change to airborne)", "last phase"
-    screen_t = "s", "time at the screen after the last lift-off", "screen t_s"
     screen_X = "m", "distance at the screen after the last lift-off", "screen X_m"
     screen_V = "m/s", "speed at the screen after the last lift-off", "screen V_mps"
     air_rows = "-", "rows airborne", "count t_s air"

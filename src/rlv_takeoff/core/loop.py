@@ -212,7 +212,8 @@ def fly(x0, d0, p, tab, log, events, stats):
     events : float64 array (rows, len(EvCol))
         Filled with the located events.
     stats : float64 array (len(Stat),)
-        The running statistics of every row, logged or not (``recorder.statistics()``).
+        The running statistics of every row, logged or not (``layout.Stat``), from
+        ``layout.STAT_INITIAL``.
 
     Returns
     -------
