@@ -324,7 +324,7 @@ def test_a_report_that_cannot_be_written_is_one_line(tmp_path, spec, monkeypatch
     def refuse(*args, **kwargs):
         raise PermissionError(13, "Permission denied")
 
-    monkeypatch.setattr("rlv_takeoff.campaign.report.os.replace", refuse)
+    monkeypatch.setattr("rlv_takeoff.campaign.store.os.replace", refuse)
     message = one_line(runner.invoke(app, ["campaign", "report", str(out)]))
     assert "report.html: cannot write it: Permission denied" in message
     assert snapshot(out) == before

@@ -8,7 +8,6 @@ from __future__ import annotations
 import base64
 import html
 import io
-import os
 from pathlib import Path
 from typing import Any
 
@@ -20,7 +19,7 @@ from ..results import OutputPathError
 from . import stats
 from .execute import NOT_SIMULATED
 from .spec import Campaign, stored_campaign
-from .store import KIND, REPORT, case_folder, read_document, read_table
+from .store import KIND, REPORT, case_folder, read_document, read_table, write_atomic
 
 _CSS = """body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;color:#222}
 table{border-collapse:collapse;font-size:0.85em;margin:0.5em 0}td,th{border:1px solid #ccc;
@@ -89,12 +88,9 @@ def write_report(out: Path | str) -> Path:
         "</body></html>\n"
     )
     path = out / REPORT
-    tmp = path.with_name(f".{REPORT}.{os.getpid()}")
     try:
-        tmp.write_text(page, encoding="utf-8")
-        os.replace(tmp, path)
+        write_atomic(path, page)
     except OSError as exc:  # a read-only folder, a full disk: one line, nothing left
-        tmp.unlink(missing_ok=True)
         raise OutputPathError(f"{path}: cannot write it: {exc.strerror or exc}") from None
     return path
 

@@ -121,7 +121,7 @@ def prepare(out: Path, document: dict[str, Any], *, resume: bool, grows: bool = 
         for stale in (out / RUNS).glob(".part-*"):  # a shard whose writer was killed
             stale.unlink()
         if read_document(out) != _plain(document):  # more runs: check allowed only that
-            _write_atomic(out / SPEC_FILE, tomli_w.dumps(document))
+            write_atomic(out / SPEC_FILE, tomli_w.dumps(document))
         return False
     stage = out.parent / f".{out.name}.staging-{secrets.token_hex(4)}"
     try:
@@ -157,10 +157,16 @@ def _plain(document: dict[str, Any]) -> dict[str, Any]:
     return tomllib.loads(tomli_w.dumps(document))
 
 
-def _write_atomic(path: Path, text: str) -> None:
+def write_atomic(path: Path, text: str) -> None:
+    """``text`` into ``path`` whole or not at all: written beside it, then swapped in; an
+    ``OSError`` leaves nothing of the attempt."""
     tmp = path.with_name(f".{path.name}.{os.getpid()}")
-    tmp.write_text(text)
-    os.replace(tmp, path)
+    try:
+        tmp.write_text(text, encoding="utf-8")
+        os.replace(tmp, path)
+    except OSError:
+        tmp.unlink(missing_ok=True)
+        raise
 
 
 def _differences(a: Any, b: Any, key: str = "") -> list[tuple[str, Any, Any]]:
