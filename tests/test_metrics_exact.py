@@ -21,11 +21,11 @@ from rlv_takeoff.metrics import METRICS, TRACKING, markdown_table
 )
 def test_metrics_are_the_same_at_every_log_rate(name):
     base, _ = load_scenario(name)
-    every = simulate(base).metrics
+    every = simulate(base)
     for rate in (10, 0):
         thinned = simulate(scenario(base, run={"log_every_steps": rate}))
-        assert thinned.data.shape[0] < simulate(base).data.shape[0]
-        assert thinned.metrics == every, rate
+        assert thinned.data.shape[0] < every.data.shape[0]
+        assert thinned.metrics == every.metrics, rate
 
 
 def test_the_statistics_are_those_of_the_rows_logged_at_every_step():
