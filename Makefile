@@ -28,6 +28,6 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/campaign_bench.py
 
 clean:  # also this checkout's compiled core, not other checkouts' (docs/cli.md: the compilation cache)
-	-test ! -x $(BIN)/python || $(BIN)/python -c "from rlv_takeoff.kernel import remove_caches; remove_caches()"
+	-test ! -x $(BIN)/python || $(BIN)/python -c "from rlv_takeoff.core.entry import remove_caches; remove_caches()"
 	rm -rf $(VENV) results .pytest_cache .hypothesis .ruff_cache .mypy_cache src/rlv_takeoff.egg-info \
 		src/rlv_takeoff/core/__pycache__

@@ -4,7 +4,7 @@ runs). Prints one table and writes benchmarks/results.json; see docs/performance
 import sys
 from pathlib import Path
 
-from rlv_takeoff.cli import app
+from rlv_takeoff.cli.main import app
 
 if __name__ == "__main__":
     out = Path(__file__).parent / "results.json"

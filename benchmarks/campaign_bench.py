@@ -22,13 +22,13 @@ from typing import Any
 import tomli_w
 from threadpoolctl import threadpool_limits
 
-from rlv_takeoff.campaign import execute, load_spec, run_campaign
-from rlv_takeoff.campaign.sampling import case_inputs
-from rlv_takeoff.campaign.spec import Campaign, resolve
-from rlv_takeoff.simulate import simulate
+from rlv_takeoff.simulation.flight import simulate
+from rlv_takeoff.studies.campaign import execute, load_spec, run_campaign
+from rlv_takeoff.studies.campaign.sampling import case_inputs
+from rlv_takeoff.studies.campaign.spec import Campaign, resolve
 
 MEMORY = """import json, resource, sys
-from rlv_takeoff.campaign import run_campaign
+from rlv_takeoff.studies.campaign import run_campaign
 run_campaign(sys.argv[1], sys.argv[2])
 kib = {"parent": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,
        "largest_worker": resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss}

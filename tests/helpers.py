@@ -6,9 +6,10 @@ from typing import Any
 
 import numpy as np
 
-from rlv_takeoff.config import Scenario, load_vehicle, override, pack
+from rlv_takeoff.config import Scenario, load_vehicle, override
 from rlv_takeoff.core import layout as lay
-from rlv_takeoff.core.eom import derivatives
+from rlv_takeoff.core.plant.eom import derivatives
+from rlv_takeoff.design.pack import pack
 
 
 def scenario(base: Scenario | None = None, **sections: Any) -> Scenario:

@@ -11,11 +11,11 @@ import pytest
 from typer.testing import CliRunner
 
 import rlv_takeoff as rt
-from rlv_takeoff import laws
-from rlv_takeoff.analysis import analyse, at_points, key_times, margins, step_of
-from rlv_takeoff.cli import app
+from rlv_takeoff.analysis import lti as laws
+from rlv_takeoff.cli.main import app
 from rlv_takeoff.core import layout as lay
-from rlv_takeoff.gains import mpc_first_row
+from rlv_takeoff.design.gains import mpc_first_row
+from rlv_takeoff.studies.loop_analysis import analyse, at_points, key_times, margins, step_of
 
 
 @pytest.fixture(scope="module")

@@ -7,10 +7,11 @@ from pathlib import Path
 
 import numpy as np
 
-from rlv_takeoff.config import load_scenario, pack
+from rlv_takeoff.config import load_scenario
 from rlv_takeoff.core import layout as lay
-from rlv_takeoff.core.loop import fly
-from rlv_takeoff.nominal import design_nominal
+from rlv_takeoff.core.sim.loop import fly
+from rlv_takeoff.design.nominal import design_nominal
+from rlv_takeoff.design.pack import pack
 
 ROOT = Path(__file__).parent.parent
 CORE = ROOT / "src" / "rlv_takeoff" / "core"

@@ -9,11 +9,12 @@ import numpy as np
 import pytest
 
 import rlv_takeoff as rt
-from rlv_takeoff import baseline as bl
-from rlv_takeoff.config import load_scenario, override, pack
+from rlv_takeoff.config import load_scenario, override
 from rlv_takeoff.core import layout as lay
-from rlv_takeoff.core.baseline_laws import lateral_feedback, pitch_feedback
-from rlv_takeoff.nominal import cached_design
+from rlv_takeoff.core.gnc.feedback import lateral_feedback, pitch_feedback
+from rlv_takeoff.design import baseline_gains as bl
+from rlv_takeoff.design.nominal import cached_design
+from rlv_takeoff.design.pack import pack
 
 RAD = math.pi / 180.0
 

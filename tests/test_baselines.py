@@ -1,4 +1,4 @@
-"""The controllers side by side (rlv_takeoff.baselines): every law flies the same cases and
+"""The controllers side by side (rlv_takeoff.studies.comparison): every law flies the same cases and
 is measured the same way."""
 
 import json
@@ -7,7 +7,10 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from rlv_takeoff.baselines import (
+from rlv_takeoff.cli.main import app
+from rlv_takeoff.config.models import Control
+from rlv_takeoff.simulation.flight import simulate
+from rlv_takeoff.studies.comparison import (
     Controller,
     compare,
     controllers,
@@ -17,11 +20,8 @@ from rlv_takeoff.baselines import (
     summary,
     write_baselines,
 )
-from rlv_takeoff.cli import app
-from rlv_takeoff.config.models import Control
-from rlv_takeoff.envelope import ROWS
-from rlv_takeoff.paper import PAPER_SCENARIOS
-from rlv_takeoff.simulate import simulate
+from rlv_takeoff.studies.envelope import ROWS
+from rlv_takeoff.studies.paper import PAPER_SCENARIOS
 
 PAPER = Controller("impc", "mpc")
 

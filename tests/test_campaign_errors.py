@@ -17,19 +17,19 @@ import pytest
 from rich.progress import Progress
 from typer.testing import CliRunner
 
-import rlv_takeoff.campaign.execute as execute
-import rlv_takeoff.campaign.runner as runner_module
+import rlv_takeoff.studies.campaign.execute as execute
+import rlv_takeoff.studies.campaign.runner as runner_module
 from fake_run import fake_result
-from rlv_takeoff.campaign import store
-from rlv_takeoff.campaign.cli import _Rate
-from rlv_takeoff.campaign.effect import check_effect
-from rlv_takeoff.campaign.execute import CampaignError, Job
-from rlv_takeoff.campaign.report import bin_edges, report_section
-from rlv_takeoff.campaign.spec import MAX_RUNS, load_spec, spread
-from rlv_takeoff.campaign.stats import KEY_METRICS
-from rlv_takeoff.cli import app
+from rlv_takeoff.cli.campaign import _Rate
+from rlv_takeoff.cli.main import app
 from rlv_takeoff.config import ConfigError, load_scenario, override
-from rlv_takeoff.envelope import ROWS, Row, sweep, values
+from rlv_takeoff.studies.campaign import store
+from rlv_takeoff.studies.campaign.effect import check_effect
+from rlv_takeoff.studies.campaign.execute import CampaignError, Job
+from rlv_takeoff.studies.campaign.spec import MAX_RUNS, load_spec, spread
+from rlv_takeoff.studies.campaign.stats import KEY_METRICS
+from rlv_takeoff.studies.envelope import ROWS, Row, sweep, values
+from rlv_takeoff.views.campaign import bin_edges, report_section
 
 runner = CliRunner()
 SPEC = """name = "tiny"
@@ -142,7 +142,7 @@ def test_every_built_in_envelope_row_changes_the_packed_arrays():
 
 def test_an_envelope_row_that_changes_nothing_is_refused(tmp_path, monkeypatch):
     """Rows may be any key from Python; one that changes nothing the base flies is refused."""
-    monkeypatch.setattr("rlv_takeoff.envelope.run_chunk", _no_flying)
+    monkeypatch.setattr("rlv_takeoff.studies.envelope.run_chunk", _no_flying)
     (tmp_path / "heavy.toml").write_text(HEAVY)
     mass = Row("vehicle-mass", "vehicle.mass.m_kg", 180e3, 200e3, "kg", "vehicle mass")
     with pytest.raises(ConfigError, match=r"row vehicle-mass: vehicle\.mass\.m_kg: does not"):
@@ -324,7 +324,7 @@ def test_a_report_that_cannot_be_written_is_one_line(tmp_path, spec, monkeypatch
     def refuse(*args, **kwargs):
         raise PermissionError(13, "Permission denied")
 
-    monkeypatch.setattr("rlv_takeoff.campaign.store.os.replace", refuse)
+    monkeypatch.setattr("rlv_takeoff.studies.campaign.store.os.replace", refuse)
     message = one_line(runner.invoke(app, ["campaign", "report", str(out)]))
     assert "report.html: cannot write it: Permission denied" in message
     assert snapshot(out) == before

@@ -20,12 +20,12 @@ import pytest
 from typer.testing import CliRunner
 
 from rlv_takeoff import load_results, simulate
-from rlv_takeoff._jit import core_digest
-from rlv_takeoff.campaign import execute, read_table, report_section, run_campaign
-from rlv_takeoff.campaign.execute import Job, run_case
-from rlv_takeoff.campaign.runner import unfinished
-from rlv_takeoff.campaign.spec import load_spec
-from rlv_takeoff.cli import app
+from rlv_takeoff.cli.main import app
+from rlv_takeoff.core._jit import core_digest
+from rlv_takeoff.studies.campaign import execute, read_table, report_section, run_campaign
+from rlv_takeoff.studies.campaign.execute import Job, run_case
+from rlv_takeoff.studies.campaign.runner import unfinished
+from rlv_takeoff.studies.campaign.spec import load_spec
 
 pytestmark = pytest.mark.slow  # whole reproduces and campaigns
 
@@ -267,7 +267,7 @@ def test_only_its_own_campaign_folders_are_written(spec, reference, tmp_path):
     assert len(result.stderr.strip().splitlines()) == 1
     manifest = json.loads((out / "manifest.json").read_text())
     assert manifest["kind"] == "campaign" and manifest["core"] == core_digest()
-    assert Path(numba.config.CACHE_DIR).name.endswith(manifest["core"])  # rlv_takeoff._jit
+    assert Path(numba.config.CACHE_DIR).name.endswith(manifest["core"])  # rlv_takeoff.core._jit
 
 
 def test_resume_runs_exactly_the_ranges_no_shard_holds():

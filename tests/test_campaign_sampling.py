@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from rlv_takeoff.campaign.sampling import case_inputs
-from rlv_takeoff.campaign.spec import CampaignSpec, resolve
+from rlv_takeoff.studies.campaign.sampling import case_inputs
+from rlv_takeoff.studies.campaign.spec import CampaignSpec, resolve
 
 LIFT = {"dist": "normal", "mean": 1.0, "std": 0.05}
 WIND = {"dist": "uniform", "min": -5.0, "max": 5.0}
@@ -152,8 +152,8 @@ def test_a_saltelli_sample_has_the_layout_of_salib():
 def test_a_seed_is_an_integer_that_validates_as_one(sampling):
     """{ dist = "seed" }: integers in [0, 2^31), distinct across cases, that a scenario's int
     key takes (strict validation refuses a float), in an integer column."""
-    from rlv_takeoff.campaign.execute import case_scenario
-    from rlv_takeoff.campaign.runner import chunks, input_types
+    from rlv_takeoff.studies.campaign.execute import case_scenario
+    from rlv_takeoff.studies.campaign.runner import chunks, input_types
 
     c = campaign(runs=64, sampling=sampling, dispersions={"wind.turbulence_seed": {"dist": "seed"}})
     seeds = case_inputs(c, np.arange(64))["wind.turbulence_seed"]

@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-from rlv_takeoff.campaign.spec import builtin_specs, load_spec
-from rlv_takeoff.cli import app
+from rlv_takeoff.cli.main import app
+from rlv_takeoff.studies.campaign.spec import builtin_specs, load_spec
 
 runner = CliRunner()
 HEAD = 'name = "bad"\nbase = "nominal"\nruns = 12\n'

@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from rlv_takeoff.campaign import stats
+from rlv_takeoff.studies.campaign import stats
 
 
 def test_wilson_interval_matches_the_textbook():
@@ -72,8 +72,8 @@ def test_success_map_of_a_grid():
 
 def test_sobol_indices_of_a_known_model():
     """y = x1 + 0.2 x2 on a Saltelli sample of two uniforms: S1 = ST = (1, 0.04) / 1.04."""
-    from rlv_takeoff.campaign.sampling import case_inputs
-    from rlv_takeoff.campaign.spec import CampaignSpec, resolve
+    from rlv_takeoff.studies.campaign.sampling import case_inputs
+    from rlv_takeoff.studies.campaign.spec import CampaignSpec, resolve
 
     u01 = {"dist": "uniform", "min": 0.0, "max": 1.0}
     c = resolve(

@@ -10,9 +10,10 @@ import tomli_w
 from typer.testing import CliRunner
 
 from rlv_takeoff import simulate
-from rlv_takeoff.cli import app
-from rlv_takeoff.config import ConfigError, builtin_names, load_scenario, pack
-from rlv_takeoff.nominal import design_nominal, nose_lift_authority_speed
+from rlv_takeoff.cli.main import app
+from rlv_takeoff.config import ConfigError, builtin_names, load_scenario
+from rlv_takeoff.design.nominal import design_nominal, nose_lift_authority_speed
+from rlv_takeoff.design.pack import pack
 
 runner = CliRunner()
 
@@ -364,14 +365,14 @@ def test_the_help_of_force_names_the_other_commands_of_each(command):
 
 
 def test_the_help_of_bench_cold_gives_the_time_of_the_announced_compilation():
-    from rlv_takeoff.kernel import COMPILE_TIME
+    from rlv_takeoff.core.entry import COMPILE_TIME
 
     assert COMPILE_TIME in _help("bench", "cold") and "1.5 min" in COMPILE_TIME
 
 
 @pytest.mark.parametrize("X_stop_m", [None, 2950.0])
 def test_the_table_of_run_shows_the_metrics_measured(X_stop_m, tmp_path, monkeypatch):
-    import rlv_takeoff.cli as cli
+    import rlv_takeoff.cli.main as cli
     from fake_run import fake_result
 
     result = fake_result(outcome="stopped")

@@ -7,12 +7,13 @@ import pytest
 
 from helpers import scenario
 from rlv_takeoff import load_scenario, simulate
-from rlv_takeoff.config import load_vehicle, pack
+from rlv_takeoff.config import load_vehicle
 from rlv_takeoff.core import layout as lay
-from rlv_takeoff.core import mpc
-from rlv_takeoff.core.atmosphere import isa
-from rlv_takeoff.gains import mpc_hessian
-from rlv_takeoff.nominal import design_nominal
+from rlv_takeoff.core.gnc import mpc
+from rlv_takeoff.core.plant.atmosphere import isa
+from rlv_takeoff.design.gains import mpc_hessian
+from rlv_takeoff.design.nominal import design_nominal
+from rlv_takeoff.design.pack import pack
 from test_longitudinal import CASES
 from test_qp import _quadprog, _rows
 

@@ -4,8 +4,8 @@ actuator) and the ISA atmosphere against the standard table."""
 import numpy as np
 import pytest
 
-from rlv_takeoff.core.actuators import actuator_rate
-from rlv_takeoff.core.atmosphere import isa
+from rlv_takeoff.core.plant.actuators import actuator_rate
+from rlv_takeoff.core.plant.atmosphere import isa
 
 RATE, TAU, LIMIT = np.radians(30.0), 0.05, np.radians(30.0)
 

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from pydantic import BaseModel
 from typer.testing import CliRunner
 
-from rlv_takeoff.cli import app
+from rlv_takeoff.cli.main import app
 from rlv_takeoff.config import (
     ConfigError,
     Scenario,

@@ -4,11 +4,11 @@ vehicle and its program alone, and its transitions are never missed."""
 import numpy as np
 import pytest
 
-import rlv_takeoff.nominal as nominal_module
+import rlv_takeoff.design.nominal as nominal_module
 from helpers import evaluate, scenario
 from rlv_takeoff import load_scenario, simulate
 from rlv_takeoff.core import layout as lay
-from rlv_takeoff.nominal import design_key, design_nominal
+from rlv_takeoff.design.nominal import design_key, design_nominal
 
 
 @pytest.fixture()
@@ -118,7 +118,7 @@ def test_a_retrim_that_unloads_the_gear_at_a_tick_lifts_off(overrides):
 
 
 def test_an_event_function_crossing_zero_at_a_tick_fires_there():
-    from rlv_takeoff.core.loop import _fire_at_tick
+    from rlv_takeoff.core.sim.loop import _fire_at_tick
 
     x = np.zeros(lay.N_X)
     d = np.array([lay.Phase.TWO_WHEEL, 1, 1], dtype=np.int64)

@@ -21,12 +21,12 @@ import numpy as np
 import pytest
 
 from rlv_takeoff import simulate
-from rlv_takeoff.campaign import load_spec
-from rlv_takeoff.campaign.spec import resolve
+from rlv_takeoff.cli.reproduce import DISPERSION_RUNS, ENVELOPE_POINTS
 from rlv_takeoff.config import load_scenario, override
-from rlv_takeoff.envelope import DEFAULT_POINTS, ROWS, TIME_LIMIT_S
-from rlv_takeoff.reproduce import DISPERSION_RUNS, ENVELOPE_POINTS
-from rlv_takeoff.results import nominal_frame
+from rlv_takeoff.files.results import nominal_frame
+from rlv_takeoff.studies.campaign import load_spec
+from rlv_takeoff.studies.campaign.spec import resolve
+from rlv_takeoff.studies.envelope import DEFAULT_POINTS, ROWS, TIME_LIMIT_S
 
 ROOT = Path(__file__).parent.parent
 NUMBER = re.compile(r"[−-]?[\d,]*\.?\d+")

@@ -7,7 +7,7 @@ from pathlib import Path
 from pydantic import BaseModel
 from typer.testing import CliRunner
 
-from rlv_takeoff.cli import app
+from rlv_takeoff.cli.main import app
 from rlv_takeoff.config import Scenario
 
 DOC = Path(__file__).parent.parent / "docs" / "scenario.md"

@@ -10,7 +10,7 @@ import pytest
 from typer.testing import CliRunner
 
 import rlv_takeoff as rt
-import rlv_takeoff.cli as cli
+import rlv_takeoff.cli.main as cli
 from rlv_takeoff import _entry
 
 

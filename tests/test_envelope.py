@@ -11,10 +11,11 @@ import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
-import rlv_takeoff.cli as cli
-import rlv_takeoff.envelope as envelope
+import rlv_takeoff.cli.main as cli
+import rlv_takeoff.studies.envelope as envelope
 from rlv_takeoff import simulate
-from rlv_takeoff.envelope import (
+from rlv_takeoff.files.results import MANIFEST
+from rlv_takeoff.studies.envelope import (
     BASE,
     COLUMNS,
     ROWS,
@@ -29,9 +30,8 @@ from rlv_takeoff.envelope import (
     values,
     write_envelope,
 )
-from rlv_takeoff.plots import ENVELOPE_FIGURES, draw_envelope
-from rlv_takeoff.report import envelope_section
-from rlv_takeoff.results import MANIFEST
+from rlv_takeoff.views.figures import ENVELOPE_FIGURES, draw_envelope
+from rlv_takeoff.views.report import envelope_section
 
 DOC = Path(__file__).parent.parent / "docs" / "envelope.md"
 runner = CliRunner()

@@ -8,9 +8,9 @@ import pytest
 
 from helpers import evaluate, scenario
 from rlv_takeoff.core import layout as lay
-from rlv_takeoff.core.aero import forces_moments
-from rlv_takeoff.core.atmosphere import isa
-from rlv_takeoff.core.frames import dcm_bg, euler_from_dcm, quat_from_euler
+from rlv_takeoff.core.plant.aero import forces_moments
+from rlv_takeoff.core.plant.atmosphere import isa
+from rlv_takeoff.core.plant.frames import dcm_bg, euler_from_dcm, quat_from_euler
 
 AIR = scenario(initial={"H_m": 300.0, "V_mps": 120.0})
 

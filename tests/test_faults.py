@@ -10,11 +10,11 @@ from typer.testing import CliRunner
 
 from helpers import evaluate, scenario
 from rlv_takeoff import simulate
-from rlv_takeoff.cli import app
-from rlv_takeoff.config import ConfigError, Scenario, load_scenario, load_vehicle, pack
-from rlv_takeoff.config.pack import engine_positions
+from rlv_takeoff.cli.main import app
+from rlv_takeoff.config import ConfigError, Scenario, load_scenario, load_vehicle
 from rlv_takeoff.core import layout as lay
-from rlv_takeoff.core.gear import brake_coefficient
+from rlv_takeoff.core.plant.gear import brake_coefficient
+from rlv_takeoff.design.pack import engine_positions, pack
 
 NOMINAL, _ = load_scenario("nominal")
 KT = 0.514444

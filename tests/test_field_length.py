@@ -7,9 +7,9 @@ import pytest
 from typer.testing import CliRunner
 
 from helpers import scenario
-from rlv_takeoff.cli import app
+from rlv_takeoff.cli.main import app
 from rlv_takeoff.config import load_scenario
-from rlv_takeoff.field_length import (
+from rlv_takeoff.studies.field_length import (
     AEO_FACTOR,
     V_MCG_DEVIATION_M,
     field_length,

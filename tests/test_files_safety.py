@@ -14,11 +14,12 @@ import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
-import rlv_takeoff.cli as cli
-import rlv_takeoff.reproduce as reproduce
+import rlv_takeoff.cli.main as cli
+import rlv_takeoff.cli.reproduce as reproduce
 from fake_run import COLUMNS, fake_result
-from rlv_takeoff import kernel, load_results, write_results
-from rlv_takeoff.results import MANIFEST, OWNER, OutputPathError, check_output, staged
+from rlv_takeoff import load_results, write_results
+from rlv_takeoff.core import entry as kernel
+from rlv_takeoff.files.results import MANIFEST, OWNER, OutputPathError, check_output, staged
 
 runner = CliRunner()
 

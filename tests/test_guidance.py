@@ -6,12 +6,13 @@ import numpy as np
 import pytest
 
 from helpers import scenario
-from rlv_takeoff.config import load_vehicle, pack
+from rlv_takeoff.config import load_vehicle
 from rlv_takeoff.core import layout as lay
-from rlv_takeoff.core.guidance import tlc_gain
-from rlv_takeoff.core.plant_model import point_mass
-from rlv_takeoff.gains import second_order
-from rlv_takeoff.nominal import design_nominal
+from rlv_takeoff.core.gnc.guidance import tlc_gain
+from rlv_takeoff.core.gnc.plant_model import point_mass
+from rlv_takeoff.design.gains import second_order
+from rlv_takeoff.design.nominal import design_nominal
+from rlv_takeoff.design.pack import pack
 
 CLOSED = scenario(control={"mode": "closed-loop"})
 

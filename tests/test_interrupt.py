@@ -10,15 +10,15 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-import rlv_takeoff.cli as cli
-from rlv_takeoff import kernel
-from rlv_takeoff.campaign import runner
+import rlv_takeoff.cli.main as cli
+from rlv_takeoff.core import entry as kernel
+from rlv_takeoff.studies.campaign import runner
 
 # the loop announces itself on stderr when it is called (after a compilation, if the cache is
 # cold), so that the signal comes while it flies: about 0.8 s at dt = 1 ms
 MARKED = """
 import sys
-import rlv_takeoff.kernel as kernel
+import rlv_takeoff.core.entry as kernel
 fly = kernel.fly
 def marked(*args):
     print("flying", file=sys.stderr, flush=True)

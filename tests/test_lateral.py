@@ -10,12 +10,12 @@ import pytest
 from helpers import evaluate, scenario
 from rlv_takeoff import load_scenario, simulate
 from rlv_takeoff.core import layout as lay
-from rlv_takeoff.core.aero import forces_moments
-from rlv_takeoff.core.allocation import allocate, nose_wheel_share
-from rlv_takeoff.core.gear import yaw_moment_at_loads
-from rlv_takeoff.core.guidance import sideslip_band
-from rlv_takeoff.core.mpc import lateral_mpc
-from rlv_takeoff.gains import mpc_prediction_matrix
+from rlv_takeoff.core.gnc.allocation import allocate, nose_wheel_share
+from rlv_takeoff.core.gnc.guidance import sideslip_band
+from rlv_takeoff.core.gnc.mpc import lateral_mpc
+from rlv_takeoff.core.plant.aero import forces_moments
+from rlv_takeoff.core.plant.gear import yaw_moment_at_loads
+from rlv_takeoff.design.gains import mpc_prediction_matrix
 
 LATERAL = ["lateral-offset-1m", "lateral-offset-2m", "crosswind"]
 
@@ -161,7 +161,7 @@ def test_sideslip_rate_follows_the_lateral_kinematics(seed):
     x = packed.x0
     a, bt, V = aux[lay.Aux.alpha], aux[lay.Aux.beta], aux[lay.Aux.V_air]
     za = np.array([-math.cos(a) * math.sin(bt), math.sin(a) * math.sin(bt), math.cos(bt)])
-    from rlv_takeoff.core.frames import dcm_bg, to_body
+    from rlv_takeoff.core.plant.frames import dcm_bg, to_body
 
     C = dcm_bg(*x[lay.State.q0 : lay.State.q3 + 1])
     F = x[lay.State.m] * np.array(to_body(C, *xdot[lay.State.v_xg : lay.State.v_zg + 1]))

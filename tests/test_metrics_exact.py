@@ -11,8 +11,8 @@ import pytest
 from helpers import scenario
 from rlv_takeoff import load_scenario, simulate
 from rlv_takeoff.core import layout as lay
-from rlv_takeoff.kernel import EVENTS_FIRST, EVENTS_MAX
-from rlv_takeoff.metrics import METRICS, TRACKING, markdown_table
+from rlv_takeoff.core.entry import EVENTS_FIRST, EVENTS_MAX
+from rlv_takeoff.simulation.metrics import METRICS, TRACKING, markdown_table
 
 
 @pytest.mark.parametrize(
@@ -76,7 +76,7 @@ def test_a_chattering_event_grows_the_record_and_is_named_when_it_cannot(monkeyp
     chatter = scenario(base, guidance={"alpha_limits_deg": (-0.087, 0.26)})
     grown = simulate(chatter)
     assert len(grown.events) > EVENTS_FIRST and grown.status == "runway_overrun"
-    monkeypatch.setattr("rlv_takeoff.kernel.EVENTS_MAX", EVENTS_FIRST)
+    monkeypatch.setattr("rlv_takeoff.core.entry.EVENTS_MAX", EVENTS_FIRST)
     full = simulate(chatter)
     reason = full.metrics["failure_reason"]
     assert full.status == "log_full" and len(full.events) == EVENTS_FIRST

@@ -5,7 +5,7 @@ import pytest
 
 from helpers import scenario
 from rlv_takeoff import load_scenario, simulate
-from rlv_takeoff.gains import mpc_first_row, mpc_gain, mpc_prediction_matrix
+from rlv_takeoff.design.gains import mpc_first_row, mpc_gain, mpc_prediction_matrix
 
 
 @pytest.mark.parametrize("seed", range(5))
@@ -89,7 +89,7 @@ def test_K_F_is_not_estimated_on_three_wheels():
 def test_preview_table_equals_the_sum_over_the_horizon():
     """The tabulated preview term equals g . (alpha(tau + (k+1) h) - alpha(tau)) computed
     directly, on the grid and between its samples."""
-    from rlv_takeoff.gains import mpc_preview
+    from rlv_takeoff.design.gains import mpc_preview
 
     rng = np.random.default_rng(1)
     n, h = 20, 0.01
@@ -106,9 +106,10 @@ def test_preview_table_equals_the_sum_over_the_horizon():
 
 
 def test_the_pitch_rate_limit_cuts_the_demand_only_near_the_limit():
-    from rlv_takeoff.config import load_vehicle, pack
+    from rlv_takeoff.config import load_vehicle
     from rlv_takeoff.core import layout as lay
-    from rlv_takeoff.core.mpc import rate_limited
+    from rlv_takeoff.core.gnc.mpc import rate_limited
+    from rlv_takeoff.design.pack import pack
 
     p = pack(scenario(), load_vehicle()).p
     q = p[lay.Par.pitch_rate_max]

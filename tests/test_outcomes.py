@@ -12,11 +12,11 @@ from typer.testing import CliRunner
 
 from helpers import scenario
 from rlv_takeoff import load_scenario, simulate, write_results
-from rlv_takeoff.cli import app
-from rlv_takeoff.paper import FINDINGS, finding
-from rlv_takeoff.report import format_value, write_report
-from rlv_takeoff.reproduce import run_scenarios
-from rlv_takeoff.results import load_results
+from rlv_takeoff.cli.main import app
+from rlv_takeoff.cli.reproduce import run_scenarios
+from rlv_takeoff.files.results import load_results
+from rlv_takeoff.studies.paper import FINDINGS, finding
+from rlv_takeoff.views.report import format_value, write_report
 
 runner = CliRunner()
 

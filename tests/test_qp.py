@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 import quadprog
 
-from rlv_takeoff.core import qp
-from rlv_takeoff.gains import mpc_hessian
+from rlv_takeoff.core.gnc import qp
+from rlv_takeoff.design.gains import mpc_hessian
 
 TOL = 1e-12
 

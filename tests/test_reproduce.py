@@ -10,14 +10,21 @@ import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
-import rlv_takeoff.cli as cli
-from rlv_takeoff.cli import app
-from rlv_takeoff.envelope import ROWS, load_envelope
-from rlv_takeoff.paper import PAPER_SCENARIOS
-from rlv_takeoff.plots import ENVELOPE_FIGURES, FIGURES, MARKED_EVENTS, draw, overview, time_window
-from rlv_takeoff.report import BEYOND_SCENARIOS
-from rlv_takeoff.reproduce import ENVELOPE_POINTS, load_folder
-from rlv_takeoff.results import check_output, load_results
+import rlv_takeoff.cli.main as cli
+from rlv_takeoff.cli.main import app
+from rlv_takeoff.cli.reproduce import ENVELOPE_POINTS, load_folder
+from rlv_takeoff.files.results import check_output, load_results
+from rlv_takeoff.studies.envelope import ROWS, load_envelope
+from rlv_takeoff.studies.paper import PAPER_SCENARIOS
+from rlv_takeoff.views.figures import (
+    ENVELOPE_FIGURES,
+    FIGURES,
+    MARKED_EVENTS,
+    draw,
+    overview,
+    time_window,
+)
+from rlv_takeoff.views.report import BEYOND_SCENARIOS
 
 pytestmark = pytest.mark.slow  # whole reproduces and campaigns
 
@@ -157,7 +164,7 @@ def test_plot_redraws_without_simulating(reproduced, tmp_path, monkeypatch):
         raise AssertionError("plot must not simulate")
 
     monkeypatch.setattr(cli, "simulate", no_simulation)
-    monkeypatch.setattr("rlv_takeoff.reproduce.simulate", no_simulation)
+    monkeypatch.setattr("rlv_takeoff.cli.reproduce.simulate", no_simulation)
     result = runner.invoke(app, ["plot", str(copy)])
     assert result.exit_code == 0, result.output
     for number in FIGURES:

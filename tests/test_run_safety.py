@@ -93,7 +93,7 @@ def test_benchmark_reports_every_key(tmp_path):
 
     from typer.testing import CliRunner
 
-    from rlv_takeoff.cli import app
+    from rlv_takeoff.cli.main import app
 
     out = tmp_path / "results.json"
     result = CliRunner().invoke(app, ["bench", "--out", str(out), "--runs", "5", "--no-cold"])

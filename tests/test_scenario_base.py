@@ -4,7 +4,7 @@ lays the file over a built-in scenario or another file, and a run says how it is
 from typer.testing import CliRunner
 
 from rlv_takeoff import load_scenario
-from rlv_takeoff.cli import app
+from rlv_takeoff.cli.main import app
 from test_cli_config import _packed
 
 runner = CliRunner()

@@ -11,12 +11,13 @@ import pytest
 
 from helpers import evaluate, scenario
 from rlv_takeoff import load_scenario, simulate
-from rlv_takeoff.config import load_vehicle, pack
+from rlv_takeoff.config import load_vehicle
 from rlv_takeoff.config.models import sensors_markdown
 from rlv_takeoff.core import layout as lay
-from rlv_takeoff.core.sensors import gauss_markov, measured_arrays, truth
-from rlv_takeoff.kernel import run_packed
-from rlv_takeoff.nominal import design_nominal
+from rlv_takeoff.core.entry import run_packed
+from rlv_takeoff.core.gnc.sensors import gauss_markov, measured_arrays, truth
+from rlv_takeoff.design.nominal import design_nominal
+from rlv_takeoff.design.pack import pack
 
 DOCS = Path(__file__).parent.parent / "docs"
 # open loop with the engine off: the vehicle stands on the runway, H stays 0

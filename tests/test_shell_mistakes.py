@@ -5,7 +5,7 @@ exit code 2, no traceback, nothing written."""
 import pytest
 from typer.testing import CliRunner
 
-import rlv_takeoff.cli as cli
+import rlv_takeoff.cli.main as cli
 
 # id: (arguments, words the line must contain)
 MISTAKES = {

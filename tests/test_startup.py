@@ -20,12 +20,15 @@ def test_import_rlv_takeoff_imports_nothing_heavy():
 
 
 def test_the_public_names_are_there_when_asked_for():
-    import rlv_takeoff.simulate  # noqa: F401 - the submodule does not hide the function
+    import rlv_takeoff.simulation.flight  # noqa: F401 - the submodule does not hide the function
 
-    assert callable(rt.simulate) and rt.simulate.__module__ == "rlv_takeoff.simulate"
+    assert callable(rt.simulate) and rt.simulate.__module__ == "rlv_takeoff.simulation.flight"
     for name in rt.__all__:
         assert getattr(rt, name) is not None and name in dir(rt)
-    assert rt.Result.__name__ == "Result" and rt.write_results.__module__ == "rlv_takeoff.results"
+    assert (
+        rt.Result.__name__ == "Result"
+        and rt.write_results.__module__ == "rlv_takeoff.files.results"
+    )
 
 
 def test_ctrl_c_while_importing_is_one_line_and_exit_130(tmp_path):

@@ -6,7 +6,7 @@ import pytest
 from helpers import evaluate, scenario
 from rlv_takeoff import load_scenario, simulate
 from rlv_takeoff.core import layout as lay
-from rlv_takeoff.nominal import design_key
+from rlv_takeoff.design.nominal import design_key
 
 
 @pytest.mark.parametrize("key", ["mass", "thrust"])

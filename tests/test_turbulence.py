@@ -13,11 +13,12 @@ from scipy import integrate, linalg, signal
 
 from helpers import evaluate, scenario
 from rlv_takeoff import load_scenario, simulate
-from rlv_takeoff._jit import njit
-from rlv_takeoff.campaign import run_campaign
-from rlv_takeoff.config import load_vehicle, pack
+from rlv_takeoff.config import load_vehicle
 from rlv_takeoff.core import layout as lay
-from rlv_takeoff.core.turbulence import C1, C2, FT, dryden, dryden_block, intensities
+from rlv_takeoff.core._jit import njit
+from rlv_takeoff.core.plant.turbulence import C1, C2, FT, dryden, dryden_block, intensities
+from rlv_takeoff.design.pack import pack
+from rlv_takeoff.studies.campaign import run_campaign
 
 B = load_vehicle().geometry.b_m
 W20 = 30.0 * 1852.0 / 3600.0  # moderate

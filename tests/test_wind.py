@@ -8,9 +8,10 @@ import pytest
 
 from helpers import scenario
 from rlv_takeoff import load_scenario, simulate
-from rlv_takeoff.config import load_vehicle, pack
+from rlv_takeoff.config import load_vehicle
 from rlv_takeoff.core import layout as lay
-from rlv_takeoff.core.wind import H_REF_M, wind_earth
+from rlv_takeoff.core.plant.wind import H_REF_M, wind_earth
+from rlv_takeoff.design.pack import pack
 
 
 def _wind(x_overrides=None, **wind):

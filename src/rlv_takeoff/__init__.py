@@ -1,19 +1,15 @@
-"""rlv-takeoff: 6-DOF simulation, guidance and control of the autonomous horizontal takeoff of
-a reusable launch vehicle (TLC guidance, MPC/IMPC attitude control).
+"""rlv-takeoff: 6-DOF simulation, guidance and control of the autonomous horizontal takeoff of a
+reusable launch vehicle (TLC guidance, MPC/IMPC attitude control).
 
-The public names are imported on first use, so that ``import rlv_takeoff`` (and the start of
-the command line) stays light: nothing is imported here at run time but ``sys``, not even
-``typing`` (a Ctrl-C while the console script imports this package, before it can catch one,
-would be a traceback)."""
+The public names are imported on first use, so that ``import rlv_takeoff`` (and the start of the
+command line) stays light: nothing is imported here at run time, not even ``typing`` (a Ctrl-C
+while the console script imports this package, before it can catch one, would be a traceback)."""
 
 from __future__ import annotations
-
-import sys
 
 TYPE_CHECKING = False  # typing.TYPE_CHECKING, without importing typing
 if TYPE_CHECKING:
     from typing import Any
-_Module = type(sys)  # types.ModuleType, without importing types
 
 __version__ = "0.1.0"
 
@@ -24,15 +20,15 @@ _EXPORTS = {
     "Vehicle": "config",
     "load_scenario": "config",
     "load_vehicle": "config",
-    "RunResults": "results",
-    "load_results": "results",
-    "write_results": "results",
-    "Result": "simulate",
-    "simulate": "simulate",
-    "run_campaign": "campaign",
-    "linearize": "linear",
-    "iosystem": "linear",
-    "controller_lti": "laws",
+    "RunResults": "files.results",
+    "load_results": "files.results",
+    "write_results": "files.results",
+    "Result": "simulation.flight",
+    "simulate": "simulation.flight",
+    "run_campaign": "studies.campaign",
+    "linearize": "analysis.linear",
+    "iosystem": "analysis.linear",
+    "controller_lti": "analysis.lti",
 }
 
 __all__ = [
@@ -54,12 +50,12 @@ __all__ = [
 ]
 
 if TYPE_CHECKING:
-    from .campaign import run_campaign
-    from .config import ConfigError, Scenario, Vehicle, load_scenario, load_vehicle
-    from .laws import controller_lti
-    from .linear import iosystem, linearize
-    from .results import RunResults, load_results, write_results
-    from .simulate import Result, simulate
+    from rlv_takeoff.analysis.linear import iosystem, linearize
+    from rlv_takeoff.analysis.lti import controller_lti
+    from rlv_takeoff.config import ConfigError, Scenario, Vehicle, load_scenario, load_vehicle
+    from rlv_takeoff.files.results import RunResults, load_results, write_results
+    from rlv_takeoff.simulation.flight import Result, simulate
+    from rlv_takeoff.studies.campaign import run_campaign
 
 
 def __getattr__(name: str) -> Any:
@@ -77,16 +73,3 @@ def __dir__() -> list[str]:
     """The public names and the module's own dunders (``__version__``, ``__all__``...), not
     the helpers of this file nor the submodules imported so far."""
     return sorted({*__all__, *(n for n in globals() if n.startswith("__") and n.endswith("__"))})
-
-
-class _Package(_Module):  # type: ignore[misc,valid-type]
-    """This package: importing the submodule ``simulate`` does not hide the function
-    ``simulate`` (the import system sets the package's attribute to the submodule)."""
-
-    def __setattr__(self, name: str, value: Any) -> None:
-        if isinstance(value, _Module) and _EXPORTS.get(name) == name:
-            value = getattr(value, name)
-        super().__setattr__(name, value)
-
-
-sys.modules[__name__].__class__ = _Package

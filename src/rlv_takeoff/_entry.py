@@ -7,7 +7,7 @@ import sys
 def main() -> None:
     """Import the command line and run it."""
     try:
-        from .cli import main as cli_main
+        from rlv_takeoff.cli.main import main as cli_main
 
         cli_main()
     except KeyboardInterrupt:

@@ -1,19 +1,22 @@
-"""Configuration: pydantic models, TOML loading and packing into the core's arrays."""
+"""Configuration: pydantic models, TOML loading and the checks of a scenario against its vehicle."""
 
-from .errors import ConfigError
-from .load import builtin_names, load_scenario, load_vehicle, override, validate_scenario
-from .models import Scenario, Vehicle
-from .pack import Packed, pack
+from rlv_takeoff.config.errors import ConfigError
+from rlv_takeoff.config.load import (
+    builtin_names,
+    load_scenario,
+    load_vehicle,
+    override,
+    validate_scenario,
+)
+from rlv_takeoff.config.models import Scenario, Vehicle
 
 __all__ = [
     "ConfigError",
-    "Packed",
     "Scenario",
     "Vehicle",
     "builtin_names",
     "load_scenario",
     "load_vehicle",
     "override",
-    "pack",
     "validate_scenario",
 ]

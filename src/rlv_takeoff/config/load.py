@@ -10,9 +10,9 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from .errors import ConfigError
-from .models import Scenario, Vehicle, VehicleSpec, merge_tables, vehicle_table
-from .pack import check_faults, initial_phase
+from rlv_takeoff.config.consistency import check_faults, initial_phase
+from rlv_takeoff.config.errors import ConfigError
+from rlv_takeoff.config.models import Scenario, Vehicle, VehicleSpec, merge_tables, vehicle_table
 
 DEFAULT_VEHICLE = "defaults/vehicle.toml"
 Overrides = Mapping[str, Any] | Iterable[tuple[str, Any]]
@@ -113,7 +113,7 @@ def override(scenario: Scenario, **sections: Any) -> Scenario:
 
 def _checked(scenario: Scenario, vehicle: Vehicle | None, origin: str) -> tuple[Scenario, Vehicle]:
     """``scenario`` with its vehicle (or ``vehicle`` validated again), once the start checks
-    (``pack.initial_phase``, ``pack.check_faults``) pass."""
+    (``consistency.initial_phase``, ``consistency.check_faults``) pass."""
     if vehicle is None:
         vehicle = load_vehicle(scenario.vehicle, origin=origin)
     else:

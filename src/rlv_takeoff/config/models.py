@@ -26,8 +26,8 @@ from pydantic import (
     model_validator,
 )
 
-from ..core.layout import SHOWN, Sens
-from .errors import ConfigError, describe
+from rlv_takeoff.config.errors import ConfigError, describe
+from rlv_takeoff.core.layout import SHOWN, Sens
 
 Pos = Annotated[float, Field(gt=0.0)]
 NonNeg = Annotated[float, Field(ge=0.0)]

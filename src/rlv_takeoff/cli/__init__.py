@@ -1,0 +1,1 @@
+"""The ``rlv-takeoff`` command line."""

@@ -1,0 +1,111 @@
+"""The boundary to the compiled loop: allocate the recorder, make the call, trim the arrays;
+say so when the loop is about to be compiled (a first run after a change of the core); and a
+Ctrl-C during a compiled call is a KeyboardInterrupt again."""
+
+from __future__ import annotations
+
+import contextlib
+import functools
+import shutil
+import sys
+from collections.abc import Iterator
+from pathlib import Path
+
+import numba
+import numpy as np
+
+from rlv_takeoff.core import layout as lay
+from rlv_takeoff.core._jit import CACHE_FALLBACK
+from rlv_takeoff.core.sim.loop import fly
+from rlv_takeoff.design.pack import Packed
+
+# how long the first compilation takes: 94 s by `make bench` on the project's 2-core machine
+COMPILE_TIME = "about 1.5 min on 2 cores"
+EVENTS_FIRST = 64  # room for the events of a run; doubled while a run fills it, up to
+EVENTS_MAX = 4096  # a run with more events than this chatters: it ends ``log_full``
+
+
+def _loop_cache() -> Path | None:
+    """The folder where numba keeps the compiled loop (one per checkout in the cache, as numba
+    keys it on the source path; or wherever numba fell back to), None if numba's private
+    layout hides it."""
+    folder = getattr(getattr(fly, "_cache", None), "_cache_path", None)
+    return None if folder is None else Path(folder)
+
+
+def _cached_loop() -> bool:
+    """Whether numba's cache holds the compiled loop for this Python: its index file in the
+    folder where numba looks for ``fly``, or anywhere in the cache if that folder is hidden."""
+    tag = f"py{sys.version_info.major}{sys.version_info.minor}.nbi"
+    here = _loop_cache()
+    if here is None:
+        return any(Path(numba.config.CACHE_DIR).rglob(f"loop.fly-*.{tag}"))
+    return any(here.glob(f"loop.fly-*.{tag}")) or any(here.glob(f"fly-*.{tag}"))
+
+
+def remove_caches() -> list[Path]:
+    """Remove this checkout's compiled core from the cache (``make clean``) and return the
+    folders removed: its folder in the folder of every core and numba version, named as numba
+    names it by the checkout's path, and a version's folder it leaves empty. Other checkouts'
+    folders are kept."""
+    here = _loop_cache()
+    if here is None:
+        return []
+    removed = sorted(here.parent.parent.glob(f"numba-*/{here.name}"))
+    for folder in removed:
+        shutil.rmtree(folder, ignore_errors=True)
+        with contextlib.suppress(OSError):  # another checkout's folder is left in it
+            folder.parent.rmdir()
+    return removed
+
+
+@contextlib.contextmanager
+def interruptible() -> Iterator[None]:
+    """Raise a Ctrl-C that came during a compiled call as the KeyboardInterrupt it is: numba
+    hands back the call's result with the interrupt pending, and CPython replaces that by a
+    SystemError caused by the interrupt. A decorator too, and the boundary of every command."""
+    try:
+        yield
+    except SystemError as exc:
+        if isinstance(exc.__cause__, KeyboardInterrupt):
+            raise exc.__cause__ from None
+        raise
+
+
+@functools.cache
+def announce_compilation() -> None:
+    """One line on stderr, once per process, when numba's cache holds no compiled loop kernel
+    for this Python and this checkout yet (nothing when the JIT is disabled): where it will be
+    kept, and why not where ``NUMBA_CACHE_DIR`` says if it could not be."""
+    if numba.config.DISABLE_JIT:
+        return
+    if not _cached_loop():
+        where = _loop_cache() or numba.config.CACHE_DIR
+        why = f"; {CACHE_FALLBACK}" if CACHE_FALLBACK else ""
+        print(
+            f"compiling the numerical core, once, {COMPILE_TIME} (cache: {where}{why})",
+            file=sys.stderr,
+            flush=True,
+        )
+
+
+@interruptible()
+def run_packed(packed: Packed) -> tuple[np.ndarray, np.ndarray, int, np.ndarray]:
+    """Fly ``packed`` (``config.pack``): (log rows in SI and radians, event rows, status code,
+    a ``layout.Status``, the running statistics of every row, ``layout.Stat``). The recorder
+    holds a row per logged step plus room for the events; a run that fills it is flown again
+    with twice the room, up to ``EVENTS_MAX`` events (the same run: it is deterministic)."""
+    announce_compilation()
+    n_steps = int(packed.p[lay.Par.t_end] / packed.p[lay.Par.dt] + 0.5)
+    every = int(packed.p[lay.Par.log_every])
+    rows = (n_steps // every if every > 0 else 0) + 2
+    room = EVENTS_FIRST
+    while True:
+        # event rows (each event's row, and up to four events a row) come on top of the steps
+        log = np.empty((rows + 4 * room, lay.N_L))
+        events = np.empty((room, lay.N_EV_COL))
+        stats = lay.STAT_INITIAL.copy()
+        n_log, n_ev, status = fly(packed.x0, packed.d0, packed.p, packed.tab, log, events, stats)
+        if status != lay.Status.log_full or room >= EVENTS_MAX:
+            return log[:n_log], events[:n_ev], int(status), stats
+        room *= 2

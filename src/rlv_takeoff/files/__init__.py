@@ -1,0 +1,1 @@
+"""Files the tool writes: staged, atomic results folders with their manifests."""

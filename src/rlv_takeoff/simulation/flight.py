@@ -1,0 +1,156 @@
+"""Running a scenario: validate it, design the nominal if the loop needs one, pack the
+configuration, call the compiled loop, unpack the recorder into a ``Result``."""
+
+from __future__ import annotations
+
+import difflib
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from rlv_takeoff.config import Scenario, Vehicle, load_scenario, validate_scenario
+from rlv_takeoff.core import layout as lay
+from rlv_takeoff.core.entry import announce_compilation, run_packed
+from rlv_takeoff.design.nominal import DesignError, cached_design
+from rlv_takeoff.design.pack import Packed, baseline_laws, pack
+from rlv_takeoff.design.trajectory import Nominal, Schedules
+from rlv_takeoff.simulation.metrics import DESIGN_FAILED, no_rows, takeoff_metrics
+
+COLUMNS = tuple(column.name for column in lay.Log)
+_SCALE = np.array(lay.LOG_SCALE)
+# with perfect sensors the measured columns are the truth's: such a run leaves them out, so its
+# time series is the one it was before sensors, and no bigger
+_TRUE_ONLY = [c for c in lay.Log if not str(c.key).startswith("meas.")]
+
+
+@dataclass(frozen=True)
+class Result:
+    """One run: the time series (SI + degrees, columns of layout.Log; the measured ones only
+    when a sensor is not perfect), the events and the takeoff metrics, with the configuration
+    (nominal trajectory and baseline gain tables) that produced them.
+    A closed-loop case whose nominal cannot be designed is a Result too: no rows, status
+    ``nominal_design_failed``, its reason in ``metrics["failure_reason"]``."""
+
+    scenario: Scenario
+    vehicle: Vehicle
+    columns: tuple[str, ...]
+    data: np.ndarray
+    events: list[dict[str, Any]]
+    metrics: dict[str, Any]
+    status: str
+    nominal: Nominal | None
+    schedules: Schedules | None = None
+
+    def column(self, name: str) -> np.ndarray:
+        """One time-series column by its output name (e.g. ``"H_m"``)."""
+        if name not in self.columns:
+            lower = {c.lower(): c for c in self.columns}  # a match but for case comes first
+            close = [
+                lower[c] for c in difflib.get_close_matches(name.lower(), lower, n=3, cutoff=0.3)
+            ]
+            hint = f"; did you mean {', '.join(close)}?" if close else ""
+            raise KeyError(f"no column {name!r} in the time series{hint}")
+        return self.data[:, self.columns.index(name)]
+
+
+def simulate(scenario: Scenario | str | Path, vehicle: Vehicle | None = None) -> Result:
+    """Run a scenario and return its ``Result``.
+
+    Parameters
+    ----------
+    scenario : Scenario, str or Path
+        A scenario object (validated again however it was made: ``ConfigError`` names the
+        key), a built-in name or a TOML file.
+    vehicle : Vehicle, optional
+        The vehicle; by default the scenario's own.
+
+    Returns
+    -------
+    Result
+        The time series (SI, angles in degrees), events and metrics. A takeoff that fails, or
+        whose nominal cannot be designed, is a Result too, not an error.
+    """
+    if not isinstance(scenario, Scenario):
+        scenario, loaded = load_scenario(scenario)
+        vehicle = vehicle or loaded
+    scenario, vehicle = validate_scenario(scenario, vehicle)
+    announce_compilation()
+    closed_loop = scenario.control.mode == "closed-loop"
+    try:
+        packed, nominal, schedules = prepare(scenario, vehicle)
+    except DesignError as exc:
+        return _design_failure(scenario, vehicle, str(exc))
+    log, ev, status, stats = run_packed(packed)
+    data = log * _SCALE
+    columns = COLUMNS
+    if packed.p[lay.Par.sens_on] == 0:
+        data, columns = data[:, _TRUE_ONLY], tuple(c.name for c in _TRUE_ONLY)
+    events = [_event_dict(row) for row in ev]
+    status_name = lay.Status(status).name
+    metrics = takeoff_metrics(
+        stats,
+        events,
+        status_name,
+        takeoff=bool(packed.d0[lay.Disc.phase] != lay.Phase.AIRBORNE),
+        closed_loop=closed_loop,
+    )
+    if closed_loop:
+        metrics.update(nominal_metrics(nominal))
+    return Result(
+        scenario, vehicle, columns, data, events, metrics, status_name, nominal, schedules
+    )
+
+
+def prepare(
+    scenario: Scenario, vehicle: Vehicle
+) -> tuple[Packed, Nominal | None, Schedules | None]:
+    """The arrays ``simulate`` flies for a validated ``scenario``, with the nominal (designed
+    for the closed loop) and a baseline law's gain tables, both cached: the run is a function
+    of these arrays alone. ``DesignError`` if no nominal can be designed."""
+    nominal = schedules = None
+    if scenario.control.mode == "closed-loop":
+        nominal = cached_design(scenario, vehicle)
+        if baseline_laws(scenario):
+            from rlv_takeoff.design.baseline_gains import (
+                cached_schedules,  # it linearises runs: linear imports this
+            )
+
+            schedules = cached_schedules(scenario, vehicle, nominal)
+    return pack(scenario, vehicle, nominal=nominal, schedules=schedules), nominal, schedules
+
+
+def _design_failure(scenario: Scenario, vehicle: Vehicle, reason: str) -> Result:
+    """The Result of a closed-loop case whose nominal cannot be designed: nothing was flown."""
+    data = np.empty((0, len(COLUMNS)))
+    metrics = takeoff_metrics(no_rows(), [], DESIGN_FAILED, closed_loop=True)
+    metrics["failure_reason"] = f"nominal design: {reason}"
+    metrics.update(nominal_metrics(None))
+    return Result(scenario, vehicle, COLUMNS, data, [], metrics, DESIGN_FAILED, None)
+
+
+def nominal_metrics(nominal: Nominal | None) -> dict[str, float | None]:
+    """What a closed-loop run's metrics say of its nominal (null when none was designed)."""
+    return {
+        "V_R_nominal_mps": None if nominal is None else nominal.V_R,
+        "t_liftoff_nominal_s": None if nominal is None else nominal.t_liftoff,
+        "V_nose_lift_authority_mps": None if nominal is None else nominal.V_authority,
+    }
+
+
+def _event_dict(row: np.ndarray) -> dict[str, Any]:
+    """One recorded event (a row of ``layout.EvCol``) in SI and degrees."""
+    c = lay.EvCol
+    return {
+        "event": lay.Ev(int(row[c.code])).name,
+        "t_s": float(row[c.t]),
+        "V_mps": float(row[c.V]),
+        "V_air_mps": float(row[c.V_air]),
+        "X_m": float(row[c.X]),
+        "Y_m": float(row[c.Y]),
+        "H_m": float(row[c.H]),
+        "pitch_deg": math.degrees(row[c.pitch]),
+        "yaw_deg": math.degrees(row[c.yaw]),
+    }

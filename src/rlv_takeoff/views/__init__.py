@@ -1,0 +1,1 @@
+"""Figures, HTML and report sections, drawn from results folders only."""
