@@ -1,1 +1,1 @@
-"""Linear analysis along a run: linearisation of (1) and the laws as LTI systems (python-control)."""
+"""Linear analysis along a run: linearisation of (1), the laws as LTI systems (python-control)."""
