@@ -46,9 +46,9 @@ def test_the_recorder_writes_every_log_column():
 
 
 def test_no_core_file_imports_more_than_20_names_from_the_layout():
-    for path in CORE.glob("*.py"):
+    for path in CORE.rglob("*.py"):
         for node in ast.walk(ast.parse(path.read_text())):
-            if isinstance(node, ast.ImportFrom) and node.module == "layout":
+            if isinstance(node, ast.ImportFrom) and (node.module or "").endswith("layout"):
                 assert len(node.names) <= 20, (path.name, len(node.names))
 
 

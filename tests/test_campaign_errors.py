@@ -23,6 +23,7 @@ from fake_run import fake_result
 from rlv_takeoff.cli.campaign import _Rate
 from rlv_takeoff.cli.main import app
 from rlv_takeoff.config import ConfigError, load_scenario, override
+from rlv_takeoff.config.keys import nest
 from rlv_takeoff.studies.campaign import store
 from rlv_takeoff.studies.campaign.effect import check_effect
 from rlv_takeoff.studies.campaign.execute import CampaignError, Job
@@ -136,7 +137,7 @@ def test_every_built_in_envelope_row_changes_the_packed_arrays():
     for row in ROWS:
         low = row.low if isinstance(row.low, float) else reference[row.low.metric]
         xs = values(low, row.high, 3)
-        context = override(base, **execute.nest(row.extra))
+        context = override(base, **nest(row.extra))
         check_effect(context, {row.key: xs}, row.name)  # raises if the row changes nothing
 
 

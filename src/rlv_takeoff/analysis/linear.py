@@ -21,7 +21,7 @@ import control as ct
 import numpy as np
 
 from rlv_takeoff.config import Scenario, load_scenario, override, validate_scenario
-from rlv_takeoff.config.models import merge_tables
+from rlv_takeoff.config.keys import nest
 from rlv_takeoff.core import layout as lay
 from rlv_takeoff.core.plant.eom import derivatives
 from rlv_takeoff.core.plant.frames import quat_from_euler
@@ -241,23 +241,13 @@ def plane_of(plane: str, phase: lay.Phase) -> _Plane:
 
 
 # --- the operating point -----------------------------------------------------------------------
-def _nested(overrides: Mapping[str, Any]) -> dict[str, Any]:
-    tables: dict[str, Any] = {}
-    for key, value in overrides.items():
-        nested: Any = value
-        for part in reversed(key.split(".")):
-            nested = {part: nested}
-        tables = merge_tables(tables, nested)
-    return tables
-
-
 def as_result(source: Result | Scenario | str, overrides: Mapping[str, Any] | None) -> Result:
     """A run: ``source`` itself, or a scenario (object, built-in name or file) with the
     dotted-key ``overrides`` simulated."""
     if isinstance(source, Result):
         return source
     if isinstance(source, Scenario):
-        return simulate(override(source, **_nested(overrides or {})))
+        return simulate(override(source, **nest(overrides or {})))
     scenario, vehicle = load_scenario(source, overrides or {})
     return simulate(scenario, vehicle)
 
@@ -267,7 +257,7 @@ def _parameters(result: Result, overrides: Mapping[str, Any] | None) -> tuple[np
     run's own operating point). The actuators' limits are lifted (small signals)."""
     scenario, vehicle = result.scenario, result.vehicle
     if overrides:
-        changed = override(scenario, **_nested(overrides))
+        changed = override(scenario, **nest(overrides))
         fresh_vehicle = any(key.startswith("vehicle.") for key in overrides)
         scenario, vehicle = validate_scenario(changed, None if fresh_vehicle else vehicle)
     packed = pack(scenario, vehicle, nominal=result.nominal, schedules=result.schedules)

@@ -12,6 +12,7 @@ from typing import Any
 
 from rlv_takeoff.config.consistency import check_faults, initial_phase
 from rlv_takeoff.config.errors import ConfigError
+from rlv_takeoff.config.keys import nest
 from rlv_takeoff.config.models import Scenario, Vehicle, VehicleSpec, merge_tables, vehicle_table
 
 DEFAULT_VEHICLE = "defaults/vehicle.toml"
@@ -88,7 +89,7 @@ def load_scenario(
     data, origin = _scenario_data(str(source), ())
     pairs = _pairs(overrides, via)
     for key, value in pairs:
-        data = merge_tables(_vehicle_base(data), _nest(key.split("."), value))
+        data = merge_tables(_vehicle_base(data), nest({key: value}))
     if pairs:
         origin += f" with {via} " + ", ".join(f"{k}={v!r}" for k, v in pairs)
     return _checked(Scenario.checked(_vehicle_base(data), origin), None, origin)
@@ -149,10 +150,6 @@ def _pairs(overrides: Overrides, via: str) -> list[tuple[str, Any]]:
             raise ConfigError(f"{via} key {key!r}: expected a dotted key, e.g. uncertainty.lift")
         pairs.append((key, value))
     return pairs
-
-
-def _nest(keys: list[str], value: Any) -> dict[str, Any]:
-    return {keys[0]: value if len(keys) == 1 else _nest(keys[1:], value)}
 
 
 def _scenario_data(source: str, chain: tuple[str, ...]) -> tuple[dict[str, Any], str]:

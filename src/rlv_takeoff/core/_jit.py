@@ -19,12 +19,12 @@ import numba
 
 
 def core_digest() -> str:
-    """A hash of the whole core's source (this file and ``core/``): it names the cache folder,
-    and a campaign's manifest records it."""
-    here = Path(__file__).parent
+    """A hash of the whole core's source (every file below ``core/``, this one included, by its
+    path there): it names the cache folder, and a campaign's manifest records it."""
+    core = Path(__file__).parent
     digest = hashlib.sha256()
-    for path in sorted([here / "_jit.py", *(here / "core").glob("*.py")]):
-        digest.update(path.name.encode())
+    for path in sorted(core.rglob("*.py")):
+        digest.update(path.relative_to(core).as_posix().encode())
         digest.update(path.read_bytes())
     return digest.hexdigest()[:16]
 

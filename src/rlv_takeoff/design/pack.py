@@ -12,6 +12,7 @@ from threadpoolctl import threadpool_limits
 
 from rlv_takeoff.config.consistency import check_faults, filled, initial_phase
 from rlv_takeoff.config.errors import ConfigError
+from rlv_takeoff.config.keys import value_at
 from rlv_takeoff.config.models import Scenario, Vehicle, sensor_keys
 from rlv_takeoff.core import layout as lay
 from rlv_takeoff.core.plant.frames import quat_from_euler
@@ -60,10 +61,7 @@ def _config_value(root: dict[str, Any], key: str) -> float:
     """The value of a dotted configuration key (``a.b[i]`` for an array element) in SI and
     radians: keys in degrees (``_deg``, ``_deg_s``, ``_deg_per_...``) are converted, per-degree
     ones (``_per_deg``) too, switches become 1.0 / 0.0."""
-    value: Any = root
-    for part in key.split("."):
-        name, _, index = part.partition("[")
-        value = value[name] if not index else value[name][int(index[:-1])]
+    value = value_at(root, key)
     name = key.rsplit(".", 1)[-1].split("[")[0]
     if name.endswith("_per_deg"):
         return float(value) / RAD

@@ -17,6 +17,7 @@ import pandas as pd
 import pyarrow as pa
 
 from rlv_takeoff.config import Scenario, Vehicle, load_scenario, override
+from rlv_takeoff.config.keys import nest, value_at
 from rlv_takeoff.config.models import Runway, Wind
 from rlv_takeoff.core._jit import core_digest
 from rlv_takeoff.files.results import staged
@@ -26,7 +27,6 @@ from rlv_takeoff.studies.campaign.execute import (
     Chunk,
     Job,
     job_scenario,
-    nest,
     run_chunk,
     run_local,
 )
@@ -198,14 +198,6 @@ def values(low: float, high: float, points: int) -> list[float]:
     return [float(v) for v in x]
 
 
-def setting(scenario: Scenario, key: str) -> Any:
-    """The value of a dotted key in ``scenario``."""
-    value: Any = scenario
-    for part in key.split("."):
-        value = getattr(value, part)
-    return value
-
-
 def sweep(
     rows: Sequence[Row] = ROWS,
     points: int = DEFAULT_POINTS,
@@ -291,7 +283,7 @@ def _placed(
         "value": value,
         "low": low,
         "high": row.high,
-        "base_value": float(setting(sc, row.key)),
+        "base_value": float(value_at(sc, row.key)),
     }
 
 
@@ -321,7 +313,7 @@ def _record(
     m["success"] = bool(m["success"])
 
     def at(key: str) -> float:
-        return float(value if key == row.key else row.extra.get(key, setting(scenario, key)))
+        return float(value if key == row.key else row.extra.get(key, value_at(scenario, key)))
 
     def fraction(x: float | None, limit: float) -> float | None:
         return None if x is None else x / limit

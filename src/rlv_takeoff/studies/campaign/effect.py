@@ -13,10 +13,10 @@ from typing import Any
 import numpy as np
 
 from rlv_takeoff.config import ConfigError, Scenario, override, validate_scenario
+from rlv_takeoff.config.keys import nest
 from rlv_takeoff.design.nominal import DesignError
 from rlv_takeoff.design.pack import Packed
 from rlv_takeoff.simulation.flight import prepare
-from rlv_takeoff.studies.campaign.execute import nest
 
 
 def packed(scenario: Scenario) -> Packed:

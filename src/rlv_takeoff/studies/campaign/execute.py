@@ -22,6 +22,7 @@ from typing import Any
 from threadpoolctl import threadpool_limits
 
 from rlv_takeoff.config import ConfigError, Scenario, load_vehicle, override
+from rlv_takeoff.config.keys import nest
 from rlv_takeoff.core._jit import core_digest
 from rlv_takeoff.simulation.flight import simulate
 
@@ -60,20 +61,6 @@ class Chunk:
 
 
 Done = Callable[[Chunk, list[dict[str, Any]]], None]
-
-
-def nest(values: dict[str, Any]) -> dict[str, Any]:
-    """Dotted keys as nested tables: {"wind.crosswind_mps": 5} -> {"wind": {"crosswind_mps": 5}}."""
-    out: dict[str, Any] = {}
-    for key, value in values.items():
-        *path, last = key.split(".")
-        table = out
-        for part in path:
-            table = table.setdefault(part, {})
-            if not isinstance(table, dict):
-                raise ConfigError(f"{key}: {part} is a value, not a table")
-        table[last] = value
-    return out
 
 
 def case_scenario(base: Scenario, name: str, case: int, inputs: dict[str, Any]) -> Scenario:

@@ -30,7 +30,8 @@ from scipy import stats
 
 from rlv_takeoff.config import ConfigError, Scenario, load_scenario, override, validate_scenario
 from rlv_takeoff.config.errors import describe
-from rlv_takeoff.studies.campaign.execute import job_scenario, nest
+from rlv_takeoff.config.keys import nest
+from rlv_takeoff.studies.campaign.execute import job_scenario
 from rlv_takeoff.studies.campaign.store import (
     METRIC_COLUMNS,
     SPEC_FILE,
