@@ -22,10 +22,11 @@ from typer.testing import CliRunner
 from rlv_takeoff import load_results, simulate
 from rlv_takeoff.cli.main import app
 from rlv_takeoff.core._jit import core_digest
-from rlv_takeoff.studies.campaign import execute, read_table, report_section, run_campaign
+from rlv_takeoff.studies.campaign import execute, read_table, run_campaign
 from rlv_takeoff.studies.campaign.execute import Job, run_case
 from rlv_takeoff.studies.campaign.runner import unfinished
 from rlv_takeoff.studies.campaign.spec import load_spec
+from rlv_takeoff.views.campaign import report_section
 
 pytestmark = pytest.mark.slow  # whole reproduces and campaigns
 

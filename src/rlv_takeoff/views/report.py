@@ -121,7 +121,7 @@ def write_report(runs: dict[str, RunResults], figures: dict[int, Path], out: Pat
             f"<img alt='Fig. {number}' src='data:image/png;base64,{png}'>",
         ]
     if (out / DISPERSION).is_dir():
-        from rlv_takeoff.studies.campaign import report_section  # scipy and the campaign figures
+        from rlv_takeoff.views.campaign import report_section  # scipy and the campaign figures
 
         parts += [
             "<h2>Beyond the paper: a Monte Carlo campaign</h2>",

@@ -14,8 +14,6 @@ _API = {
     "load_spec": "spec",
     "builtin_specs": "spec",
     "read_table": "store",
-    "report_section": "report",
-    "write_report": "report",
     "CampaignError": "execute",
 }
 __all__ = sorted(_API)
