@@ -38,6 +38,8 @@ FIRST_RESULT = (
 
 @dataclass(frozen=True)
 class Timing:
+    """Wall-clock times of repeated calls: median, fastest and slowest, and how many."""
+
     median_s: float
     min_s: float
     max_s: float

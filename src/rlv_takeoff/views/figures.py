@@ -28,12 +28,16 @@ class Series:
 
 @dataclass(frozen=True)
 class Panel:
+    """One panel of a figure: its y-axis label and the series drawn in it."""
+
     ylabel: str
     series: tuple[Series, ...]
 
 
 @dataclass(frozen=True)
 class FigureSpec:
+    """One of the paper's figures as data: number, title, panels, and the time window shown."""
+
     number: int
     title: str
     panels: tuple[Panel, ...]
