@@ -32,8 +32,21 @@ def test_the_golden_file_covers_every_builtin():
 def test_metrics_equal_the_golden_file(name):
     metrics = simulate(name).metrics
     for key, want in GOLDEN[name].items():
-        if isinstance(want, float) and not isinstance(want, bool):
-            got = metrics[key]
-            assert got is not None and math.isclose(got, want, rel_tol=1e-9, abs_tol=1e-8), (
-                f"{name}: {key} = {got}, golden {want}"
-            )
+        assert key in metrics, f"{name}: no metric {key}"
+        assert same(metrics[key], want), f"{name}: {key} = {metrics[key]!r}, golden {want!r}"
+
+
+def same(got: object, want: object) -> bool:
+    """A float to 1e-9 relative or 1e-8 absolute; anything else (a boolean, a count, a status
+    or an outcome, a reason, null) exactly, of the same JSON type."""
+    if isinstance(want, float):
+        return isinstance(got, float) and math.isclose(got, want, rel_tol=1e-9, abs_tol=1e-8)
+    return type(got) is type(want) and got == want
+
+
+@pytest.mark.parametrize(
+    ("got", "want"),
+    [(True, False), (1, True), ("tail strike", "runway overrun"), (None, 0.0), (2, 3), (0, 0.0)],
+)
+def test_a_changed_boolean_count_or_string_fails(got, want):
+    assert not same(got, want)
