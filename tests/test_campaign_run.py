@@ -13,7 +13,6 @@ import sys
 import time
 from pathlib import Path
 
-import numba
 import pandas as pd
 import psutil
 import pytest
@@ -21,7 +20,7 @@ from typer.testing import CliRunner
 
 from rlv_takeoff import load_results, simulate
 from rlv_takeoff.cli.main import app
-from rlv_takeoff.core._jit import core_digest
+from rlv_takeoff.core._jit import CACHE_DIR, core_digest
 from rlv_takeoff.studies.campaign import execute, read_table, run_campaign
 from rlv_takeoff.studies.campaign.execute import Job, run_case
 from rlv_takeoff.studies.campaign.runner import unfinished
@@ -268,7 +267,7 @@ def test_only_its_own_campaign_folders_are_written(spec, reference, tmp_path):
     assert len(result.stderr.strip().splitlines()) == 1
     manifest = json.loads((out / "manifest.json").read_text())
     assert manifest["kind"] == "campaign" and manifest["core"] == core_digest()
-    assert Path(numba.config.CACHE_DIR).name.endswith(manifest["core"])  # rlv_takeoff.core._jit
+    assert Path(CACHE_DIR).name.endswith(manifest["core"])  # rlv_takeoff.core._jit
 
 
 def test_resume_runs_exactly_the_ranges_no_shard_holds():

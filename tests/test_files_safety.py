@@ -432,36 +432,33 @@ def test_bench_replaces_only_its_own_output_and_checks_before_measuring(tmp_path
 
 
 def test_the_compilation_is_announced_once_when_the_cache_is_empty(tmp_path, monkeypatch, capsys):
-    """Empty where numba looks for this checkout's loop, even if another checkout (another
-    folder of the same cache) has one."""
+    """Empty: this checkout's folder holds no compiled loop, even if another checkout's (a
+    sibling folder of the same cache) has one."""
     tag = f"py{sys.version_info.major}{sys.version_info.minor}"  # as numba names it
-    (tmp_path / "other_checkout").mkdir()
-    (tmp_path / "other_checkout" / f"loop.fly-124.{tag}.nbi").write_bytes(b"")
-    (tmp_path / "this_checkout").mkdir()
-    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path))
+    other = tmp_path / "checkout-other" / "numba-x-y" / "sim_1234"
+    other.mkdir(parents=True)
+    (other / f"loop.fly-124.{tag}.nbi").write_bytes(b"")
+    here = tmp_path / "checkout-this" / "numba-x-y"
+    here.mkdir(parents=True)
     monkeypatch.setattr(numba.config, "DISABLE_JIT", False)
-    monkeypatch.setattr(kernel.fly._cache, "_cache_path", str(tmp_path / "this_checkout"))
+    monkeypatch.setattr(kernel, "CACHE_DIR", str(here))
     monkeypatch.setattr(kernel, "CACHE_FALLBACK", None)
     kernel.announce_compilation.cache_clear()
     kernel.announce_compilation()
     kernel.announce_compilation()
     assert capsys.readouterr().err == (
-        "compiling the numerical core, once, about 1.5 min on 2 cores "
-        f"(cache: {tmp_path / 'this_checkout'})\n"
+        f"compiling the numerical core, once, about 1.5 min on 2 cores (cache: {here})\n"
     )
 
 
-@pytest.mark.parametrize("case", ["cached", "no jit", "cached, numba's layout unknown"])
+@pytest.mark.parametrize("case", ["cached", "no jit"])
 def test_no_announcement_when_nothing_is_compiled(tmp_path, monkeypatch, capsys, case):
     tag = f"py{sys.version_info.major}{sys.version_info.minor}"
-    (tmp_path / "core_abc").mkdir()
+    (tmp_path / "sim_abc").mkdir()
     if case != "no jit":
-        (tmp_path / "core_abc" / f"loop.fly-124.{tag}.nbi").write_bytes(b"")
-    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path))
+        (tmp_path / "sim_abc" / f"loop.fly-124.{tag}.nbi").write_bytes(b"")
+    monkeypatch.setattr(kernel, "CACHE_DIR", str(tmp_path))
     monkeypatch.setattr(numba.config, "DISABLE_JIT", case == "no jit")
-    monkeypatch.setattr(kernel.fly._cache, "_cache_path", str(tmp_path / "core_abc"))
-    if case == "cached, numba's layout unknown":  # then any folder of the cache will do
-        monkeypatch.setattr(kernel, "fly", kernel.fly.py_func)
     kernel.announce_compilation.cache_clear()
     kernel.announce_compilation()
     assert capsys.readouterr().err == ""
@@ -492,22 +489,20 @@ def test_make_clean_removes_what_the_tools_leave_in_the_checkout():
 
 
 def test_make_clean_removes_only_this_checkouts_compiled_core(tmp_path, monkeypatch):
-    here = tmp_path / "numba-0.68.1-aaaa" / "core_this"
+    here = tmp_path / "checkout-this" / "numba-0.68.1-aaaa"
     for folder in (
-        here,
-        tmp_path / "numba-0.68.1-aaaa" / "core_other",
-        tmp_path / "numba-0.60.0-bbbb" / "core_this",  # an older core or numba of this one
-        tmp_path / "numba-0.60.0-cccc" / "core_other",
+        here / "sim_1",
+        tmp_path / "checkout-this" / "numba-0.60.0-bbbb" / "sim_1",  # an older core or numba
+        tmp_path / "checkout-other" / "numba-0.68.1-aaaa" / "sim_2",
     ):
         folder.mkdir(parents=True)
         (folder / "loop.fly-124.py311.nbi").write_bytes(b"16 MB")
     (tmp_path / "notes").mkdir()
-    monkeypatch.setattr(kernel.fly._cache, "_cache_path", str(here))
-    removed = kernel.remove_caches()
-    assert removed == [tmp_path / "numba-0.60.0-bbbb" / "core_this", here]
-    left = sorted(str(p.relative_to(tmp_path)) for p in tmp_path.glob("*/*"))
-    assert left == ["numba-0.60.0-cccc/core_other", "numba-0.68.1-aaaa/core_other"]
-    assert (tmp_path / "notes").is_dir() and not (tmp_path / "numba-0.60.0-bbbb").exists()
+    monkeypatch.setattr(kernel, "CACHE_DIR", str(here))
+    assert kernel.remove_caches() == [tmp_path / "checkout-this"]
+    left = sorted(str(p.relative_to(tmp_path)) for p in tmp_path.glob("*/*/*"))
+    assert left == ["checkout-other/numba-0.68.1-aaaa/sim_2"]
+    assert (tmp_path / "notes").is_dir() and kernel.remove_caches() == []
 
 
 def test_an_unwritable_numba_cache_dir_falls_back_to_the_default_and_says_so(tmp_path):
@@ -517,8 +512,8 @@ def test_an_unwritable_numba_cache_dir_falls_back_to_the_default_and_says_so(tmp
     afile.write_text("")
     code = (
         "import numba; numba.config.DISABLE_JIT = False\n"
-        "from rlv_takeoff import kernel\n"
-        "print(kernel._loop_cache())\n"
+        "from rlv_takeoff.core import entry as kernel\n"
+        "print(kernel.CACHE_DIR)\n"
         "kernel.announce_compilation()\n"
     )
     env = dict(
@@ -530,6 +525,7 @@ def test_an_unwritable_numba_cache_dir_falls_back_to_the_default_and_says_so(tmp
     )
     where = Path(done.stdout.strip())
     assert where.parent.parent == tmp_path / "xdg" / "rlv_takeoff", where
+    assert where.parent.name.startswith("checkout-") and where.name.startswith("numba-")
     assert done.stderr == (
         "compiling the numerical core, once, about 1.5 min on 2 cores "
         f"(cache: {where}; NUMBA_CACHE_DIR {afile / 'cache'} is not writable)\n"

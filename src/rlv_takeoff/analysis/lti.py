@@ -22,8 +22,8 @@ from rlv_takeoff.analysis.linear import OperatingPoint, as_result, operating_poi
 from rlv_takeoff.config import Scenario
 from rlv_takeoff.core import layout as lay
 from rlv_takeoff.core.gnc.allocation import allocate
-from rlv_takeoff.core.gnc.feedback import gain
 from rlv_takeoff.core.gnc.mpc import modelled_moments
+from rlv_takeoff.core.gnc.tables import table_at
 from rlv_takeoff.simulation.flight import Result
 
 Par, S, A = lay.Par, lay.State, lay.Aux
@@ -140,7 +140,7 @@ def _baseline_gains(op: OperatingPoint, name: str) -> tuple[float, float, float]
     if op.p[n] == 0:
         raise ValueError(f"the run has no {name} gains: fly it with control.pitch = {name!r}")
     V = op.aux0[A.V_air]
-    k1, k2, k3 = (float(gain(op.tab, op.p[off], op.p[n], row, V)) for row in (1, 2, 3))
+    k1, k2, k3 = (float(table_at(op.tab, op.p[off], op.p[n], row, V)) for row in (1, 2, 3))
     return k1, k2, k3
 
 
@@ -257,7 +257,7 @@ def _lateral_gains(op: OperatingPoint, name: str, rows: int) -> np.ndarray:
         law_name = name.split("-")[1]
         raise ValueError(f"the run has no {name} gains: fly it with control.lateral = {law_name!r}")
     V = op.aux0[A.V_air]
-    return np.array([gain(op.tab, op.p[off], op.p[n], row, V) for row in range(1, rows + 1)])
+    return np.array([table_at(op.tab, op.p[off], op.p[n], row, V) for row in range(1, rows + 1)])
 
 
 @register("lateral-pid", "lateral")

@@ -1,27 +1,34 @@
-"""The numba decorator used by every core kernel, and where its compiled code is cached.
+"""The numba decorators of every core kernel, and where their compiled code is cached.
 
 ``cache=True`` keeps compiled kernels on disk between processes. Numba invalidates a cached
 kernel only when its own file changes, not when a kernel it calls (and inlines) from another
 file does; so the cache lives in a folder named by a hash of the whole core's source, and any
-edit to the core starts a fresh one. ``NUMBA_CACHE_DIR`` still chooses the parent folder; if
+edit to the core starts a fresh one; one folder per checkout, so that ``make clean`` removes
+this checkout's compiled code alone. ``NUMBA_CACHE_DIR`` still chooses the parent folder; if
 nothing can be written there, the default one is used (``CACHE_FALLBACK`` says so) rather than
 numba's own fallback, the source's ``__pycache__``, where a kernel would not be compiled again
-after an edit of another file of the core. With ``NUMBA_DISABLE_JIT=1`` numba hands back the
+after an edit of another file of the core. The folder is numba's ``CACHE_DIR`` only while a
+core kernel is decorated (numba fixes a kernel's cache folder then): other libraries' numba
+caches stay where the process put them. With ``NUMBA_DISABLE_JIT=1`` numba hands back the
 plain Python functions, so the core can be debugged and covered.
 """
 
+import contextlib
 import hashlib
 import os
 import tempfile
+from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import Any
 
 import numba
 
+CORE = Path(__file__).parent
 
-def core_digest() -> str:
-    """A hash of the whole core's source (every file below ``core/``, this one included, by its
+
+def core_digest(core: Path = CORE) -> str:
+    """A hash of the whole core's source (every file below ``core``, this one included, by its
     path there): it names the cache folder, and a campaign's manifest records it."""
-    core = Path(__file__).parent
     digest = hashlib.sha256()
     for path in sorted(core.rglob("*.py")):
         digest.update(path.relative_to(core).as_posix().encode())
@@ -40,10 +47,12 @@ def _writable(folder: str) -> bool:
 
 
 def _core_cache_dir() -> tuple[str, str | None]:
-    """(the cache folder of this core and numba, under ``NUMBA_CACHE_DIR`` if that is set and
-    writable, else under ~/.cache/rlv_takeoff or $XDG_CACHE_HOME/rlv_takeoff; why not under
-    ``NUMBA_CACHE_DIR``, or None)."""
-    name = f"numba-{numba.__version__}-{core_digest()}"
+    """(the cache folder of this checkout's core and numba: CHECKOUT/numba-VERSION-DIGEST under
+    ``NUMBA_CACHE_DIR`` if that is set and writable, else under ~/.cache/rlv_takeoff or
+    $XDG_CACHE_HOME/rlv_takeoff; why not under ``NUMBA_CACHE_DIR``, or None). CHECKOUT names
+    the checkout by a hash of its path."""
+    checkout = "checkout-" + hashlib.sha256(str(CORE.resolve()).encode()).hexdigest()[:12]
+    name = os.path.join(checkout, f"numba-{numba.__version__}-{core_digest()}")
     default = os.path.join(
         os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"),
         "rlv_takeoff",
@@ -57,13 +66,36 @@ def _core_cache_dir() -> tuple[str, str | None]:
     return default, f"NUMBA_CACHE_DIR {chosen} is not writable"
 
 
-numba.config.CACHE_DIR, CACHE_FALLBACK = _core_cache_dir()
-njit = numba.njit(cache=True, nogil=True, error_model="numpy")
+CACHE_DIR, CACHE_FALLBACK = _core_cache_dir()
+
+
+@contextlib.contextmanager
+def _caching_here() -> Iterator[None]:
+    """numba's ``CACHE_DIR`` is this core's folder while a kernel is decorated, and is given
+    back after."""
+    before = numba.config.CACHE_DIR
+    numba.config.CACHE_DIR = CACHE_DIR
+    try:
+        yield
+    finally:
+        numba.config.CACHE_DIR = before
+
+
+def _compiler(**options: Any) -> Callable[[Callable[..., Any]], Any]:
+    """A decorator: numba.njit with the core's options, cached in ``CACHE_DIR``."""
+    decorate = numba.njit(cache=True, nogil=True, error_model="numpy", **options)
+
+    def compiled(function: Callable[..., Any]) -> Any:
+        with _caching_here():
+            return decorate(function)
+
+    return compiled
+
+
+njit = _compiler()
 # inlined into its callers by numba itself (its IR), where LLVM declines to and the call, with
 # its array's reference counts, costs measurably: the aerodynamics, once per derivative
-njit_inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+njit_inline = _compiler(inline="always")
 # for the QP's dot products and triangular solves only: they may be summed in any order, so
 # they vectorise; the QP's optimum is to 1e-9 (its tests), not to the bit
-njit_reassoc = numba.njit(
-    cache=True, nogil=True, error_model="numpy", fastmath={"reassoc", "contract"}
-)
+njit_reassoc = _compiler(fastmath={"reassoc", "contract"})

@@ -10,14 +10,14 @@ import shutil
 import sys
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Protocol
 
 import numba
 import numpy as np
 
 from rlv_takeoff.core import layout as lay
-from rlv_takeoff.core._jit import CACHE_FALLBACK
+from rlv_takeoff.core._jit import CACHE_DIR, CACHE_FALLBACK
 from rlv_takeoff.core.sim.loop import fly
-from rlv_takeoff.design.pack import Packed
 
 # how long the first compilation takes: 94 s by `make bench` on the project's 2-core machine
 COMPILE_TIME = "about 1.5 min on 2 cores"
@@ -25,38 +25,36 @@ EVENTS_FIRST = 64  # room for the events of a run; doubled while a run fills it,
 EVENTS_MAX = 4096  # a run with more events than this chatters: it ends ``log_full``
 
 
-def _loop_cache() -> Path | None:
-    """The folder where numba keeps the compiled loop (one per checkout in the cache, as numba
-    keys it on the source path; or wherever numba fell back to), None if numba's private
-    layout hides it."""
-    folder = getattr(getattr(fly, "_cache", None), "_cache_path", None)
-    return None if folder is None else Path(folder)
+class Packed(Protocol):
+    """The arrays of a run (``design.pack.Packed``): initial state, discrete state, parameters
+    and tables."""
+
+    @property
+    def x0(self) -> np.ndarray: ...
+    @property
+    def d0(self) -> np.ndarray: ...
+    @property
+    def p(self) -> np.ndarray: ...
+    @property
+    def tab(self) -> np.ndarray: ...
 
 
 def _cached_loop() -> bool:
-    """Whether numba's cache holds the compiled loop for this Python: its index file in the
-    folder where numba looks for ``fly``, or anywhere in the cache if that folder is hidden."""
+    """Whether this checkout's cache folder holds the compiled loop for this Python (numba
+    names its index file after the module and the function)."""
     tag = f"py{sys.version_info.major}{sys.version_info.minor}.nbi"
-    here = _loop_cache()
-    if here is None:
-        return any(Path(numba.config.CACHE_DIR).rglob(f"loop.fly-*.{tag}"))
-    return any(here.glob(f"loop.fly-*.{tag}")) or any(here.glob(f"fly-*.{tag}"))
+    return any(Path(CACHE_DIR).rglob(f"loop.fly-*.{tag}"))
 
 
 def remove_caches() -> list[Path]:
-    """Remove this checkout's compiled core from the cache (``make clean``) and return the
-    folders removed: its folder in the folder of every core and numba version, named as numba
-    names it by the checkout's path, and a version's folder it leaves empty. Other checkouts'
+    """Remove this checkout's compiled core from the cache (``make clean``), of every core and
+    numba version, and return the folder removed (none if there was none). Other checkouts'
     folders are kept."""
-    here = _loop_cache()
-    if here is None:
+    checkout = Path(CACHE_DIR).parent
+    if not checkout.is_dir():
         return []
-    removed = sorted(here.parent.parent.glob(f"numba-*/{here.name}"))
-    for folder in removed:
-        shutil.rmtree(folder, ignore_errors=True)
-        with contextlib.suppress(OSError):  # another checkout's folder is left in it
-            folder.parent.rmdir()
-    return removed
+    shutil.rmtree(checkout, ignore_errors=True)
+    return [checkout]
 
 
 @contextlib.contextmanager
@@ -74,16 +72,15 @@ def interruptible() -> Iterator[None]:
 
 @functools.cache
 def announce_compilation() -> None:
-    """One line on stderr, once per process, when numba's cache holds no compiled loop kernel
-    for this Python and this checkout yet (nothing when the JIT is disabled): where it will be
+    """One line on stderr, once per process, when the cache holds no compiled loop kernel for
+    this Python and this checkout yet (nothing when the JIT is disabled): where it will be
     kept, and why not where ``NUMBA_CACHE_DIR`` says if it could not be."""
     if numba.config.DISABLE_JIT:
         return
     if not _cached_loop():
-        where = _loop_cache() or numba.config.CACHE_DIR
         why = f"; {CACHE_FALLBACK}" if CACHE_FALLBACK else ""
         print(
-            f"compiling the numerical core, once, {COMPILE_TIME} (cache: {where}{why})",
+            f"compiling the numerical core, once, {COMPILE_TIME} (cache: {CACHE_DIR}{why})",
             file=sys.stderr,
             flush=True,
         )
@@ -91,7 +88,7 @@ def announce_compilation() -> None:
 
 @interruptible()
 def run_packed(packed: Packed) -> tuple[np.ndarray, np.ndarray, int, np.ndarray]:
-    """Fly ``packed`` (``config.pack``): (log rows in SI and radians, event rows, status code,
+    """Fly ``packed`` (``design.pack``): (log rows in SI and radians, event rows, status code,
     a ``layout.Status``, the running statistics of every row, ``layout.Stat``). The recorder
     holds a row per logged step plus room for the events; a run that fills it is flown again
     with twice the room, up to ``EVENTS_MAX`` events (the same run: it is deterministic)."""

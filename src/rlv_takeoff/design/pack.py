@@ -16,7 +16,7 @@ from rlv_takeoff.config.keys import value_at
 from rlv_takeoff.config.models import Scenario, Vehicle, sensor_keys
 from rlv_takeoff.core import layout as lay
 from rlv_takeoff.core.plant.frames import quat_from_euler
-from rlv_takeoff.core.plant.gear import ANTISKID_EFFICIENCY, WET_BRAKING
+from rlv_takeoff.core.plant.gear import ANTISKID_EFFICIENCY, KT, WET_BRAKING
 from rlv_takeoff.design.gains import (
     constrained_mpc,
     mpc_first_row,
@@ -29,7 +29,6 @@ if TYPE_CHECKING:
     from rlv_takeoff.design.trajectory import Nominal, Schedules
 
 RAD = math.pi / 180.0
-KT = 1852.0 / 3600.0  # m/s
 # W20, the wind at 20 ft that sets the low-altitude turbulence intensity (MIL-HDBK-1797)
 TURBULENCE_W20_KT = {"none": 0.0, "light": 15.0, "moderate": 30.0, "severe": 45.0}
 MODES = {

@@ -8,22 +8,13 @@ feed-forward; the lateral laws on the sideslip command of the lateral guidance, 
 (yaw, roll) accelerations the allocation turns into nose wheel, rudder and aileron.
 """
 
-import numpy as np
-
 from rlv_takeoff.core._jit import njit
 from rlv_takeoff.core.gnc.guidance import nominal_at
 from rlv_takeoff.core.gnc.mpc import stability_to_body
+from rlv_takeoff.core.gnc.tables import table_at as gain  # a gain of a gain table
 from rlv_takeoff.core.layout import Aux, Ctl, Lateral, Nom, Par, Pitch, State
 
 SATURATION_TOL = 1e-9  # rad: an actuator this close to its limit is saturated
-
-
-@njit
-def gain(tab, off, n, row, V):
-    """Gain ``row`` (1, 2, ...) of the table at tab[off:] (n airspeed breakpoints, then a row
-    of n values per gain) at airspeed V [m/s]: linear between breakpoints, held beyond."""
-    o, k = int(off), int(n)
-    return np.interp(V, tab[o : o + k], tab[o + row * k : o + (row + 1) * k])
 
 
 @njit

@@ -12,22 +12,11 @@ import math
 import numpy as np
 
 from rlv_takeoff.core._jit import njit
-from rlv_takeoff.core.gnc.openloop import schedule
 from rlv_takeoff.core.gnc.plant_model import point_mass
+from rlv_takeoff.core.gnc.tables import grid_at, table_at
 from rlv_takeoff.core.layout import Aux, Ctl, Disc, Nom, Par, Phase, State, Tel
 
 COND_LIMIT = 1e8  # beyond this B_a is taken as singular: a violation, and no height channel
-
-
-@njit
-def grid_at(tab, off, n, dt, tau):
-    """Value at tau of the series tab[off:off+n] sampled every dt from 0, linear between
-    samples and held beyond the ends."""
-    k = int(n)
-    s = min(max(tau / dt, 0.0), k - 1.0)
-    i = min(int(s), k - 2)
-    base = int(off) + i
-    return tab[base] + (s - i) * (tab[base + 1] - tab[base])
 
 
 @njit
@@ -183,8 +172,8 @@ def tlc_step(t, x, aux_V, d, p, tab, c, tel):
     _, tau_H = update_references(t, d, p, tab, c, tel)
     V_ref, H_ref, Hd_ref = tel[Tel.V_ref], tel[Tel.H_ref], tel[Tel.H_dot_ref]
     thr_ref = nominal_at(tab, p, Nom.throttle, t)
-    wn_V = schedule(tab, p[Par.wnV_off], p[Par.wnV_n], aux_V)
-    wn_H = schedule(tab, p[Par.wnH_off], p[Par.wnH_n], aux_V)
+    wn_V = table_at(tab, p[Par.wnV_off], p[Par.wnV_n], 1, aux_V)
+    wn_H = table_at(tab, p[Par.wnH_off], p[Par.wnH_n], 1, aux_V)
     K, cond = tlc_gain(
         p,
         V_ref,

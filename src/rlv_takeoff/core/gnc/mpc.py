@@ -24,8 +24,8 @@ import numpy as np
 
 from rlv_takeoff.core._jit import njit
 from rlv_takeoff.core.gnc import qp
-from rlv_takeoff.core.gnc.guidance import grid_at
 from rlv_takeoff.core.gnc.plant_model import pitch_moments
+from rlv_takeoff.core.gnc.tables import grid_at, grid_sample
 from rlv_takeoff.core.layout import N_C, Aux, Cmd, Ctl, Disc, Nom, Par, Phase, Pitch, State, Tel
 
 QP_TOL = 1e-12  # rad: a row within this of its bound is met
@@ -101,12 +101,9 @@ def _first_move_bounds(omega_z, m0, s, prev, free, p):
 @njit
 def _nominal_sample(p, tau_att):
     """(i, f): tau lies the fraction f from sample i to sample i + 1 of the nominal's grid,
-    clamped to its ends as ``guidance.grid_at`` clamps them (the preview's tables are read
+    clamped to its ends as ``tables.grid_at`` clamps them (the preview's tables are read
     there)."""
-    n_nom = int(p[Par.nom_n])
-    sc = min(max(tau_att / p[Par.nom_dt], 0.0), n_nom - 1.0)
-    i = min(int(sc), n_nom - 2)
-    return i, sc - i
+    return grid_sample(tau_att, p[Par.nom_dt], p[Par.nom_n])
 
 
 @njit

@@ -2,26 +2,17 @@
 speed), and a pitch-hold PID that takes over the elevator once the pitch reaches its engage
 angle. Enough for a takeoff without the paper's guidance and control."""
 
-import numpy as np
-
 from rlv_takeoff.core._jit import njit
+from rlv_takeoff.core.gnc.tables import table_at
 from rlv_takeoff.core.layout import Aux, Cmd, Ctl, Par, State
-
-
-@njit
-def schedule(tab, off, n, s):
-    """Piecewise-linear table stored as tab[off:off+n] (breakpoints), tab[off+n:off+2n]
-    (values); held constant beyond its ends."""
-    o, k = int(off), int(n)
-    return np.interp(s, tab[o : o + k], tab[o + k : o + 2 * k])
 
 
 @njit
 def open_loop_commands(t, x, aux, p, tab, c, u):
     """Fill the command vector u at time t; c is the pitch-hold memory (engaged, integral)."""
-    u[Cmd.throttle_cmd] = schedule(tab, p[Par.thr_off], p[Par.thr_n], t)
+    u[Cmd.throttle_cmd] = table_at(tab, p[Par.thr_off], p[Par.thr_n], 1, t)
     s = aux[Aux.V] if p[Par.elev_by_speed] != 0 else t
-    de = schedule(tab, p[Par.elev_off], p[Par.elev_n], s)
+    de = table_at(tab, p[Par.elev_off], p[Par.elev_n], 1, s)
     if p[Par.hold_on] != 0:
         e = aux[Aux.pitch] - p[Par.hold_target]
         kp, kd = p[Par.hold_kp], p[Par.hold_kd]

@@ -19,7 +19,7 @@ import math
 from rlv_takeoff.core._jit import njit
 from rlv_takeoff.core.layout import Par, Phase
 
-KT = 0.514444  # m/s per knot: FAR 25.109(c)'s polynomial is in knots of ground speed
+KT = 1852.0 / 3600.0  # m/s per knot: FAR 25.109(c)'s polynomial is in knots of ground speed
 # FAR 25.109(c)(1): the maximum wet tyre-to-ground braking coefficient
 # mu = c0 + c1 r + c2 r^2 + c3 r^3, r = V / 100 kt, at each tyre pressure [psi] (linear
 # interpolation between them); (c)(2): the anti-skid efficiency that multiplies it
