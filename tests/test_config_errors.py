@@ -20,7 +20,8 @@ from rlv_takeoff.config import (
     override,
     validate_scenario,
 )
-from rlv_takeoff.config.models import MassOverride, merge_tables
+from rlv_takeoff.config.base import merge_tables
+from rlv_takeoff.config.scenario import MassOverride
 
 runner = CliRunner()
 

@@ -12,7 +12,7 @@ import pytest
 from helpers import evaluate, scenario
 from rlv_takeoff import load_scenario, simulate
 from rlv_takeoff.config import load_vehicle
-from rlv_takeoff.config.models import sensors_markdown
+from rlv_takeoff.config.scenario import sensors_markdown
 from rlv_takeoff.core import layout as lay
 from rlv_takeoff.core.entry import run_packed
 from rlv_takeoff.core.gnc.sensors import gauss_markov, measured_arrays, truth

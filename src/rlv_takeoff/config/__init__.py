@@ -8,7 +8,8 @@ from rlv_takeoff.config.load import (
     override,
     validate_scenario,
 )
-from rlv_takeoff.config.models import Scenario, Vehicle
+from rlv_takeoff.config.scenario import Scenario
+from rlv_takeoff.config.vehicle import Vehicle
 
 __all__ = [
     "ConfigError",

@@ -5,7 +5,8 @@ names."""
 from __future__ import annotations
 
 from rlv_takeoff.config.errors import ConfigError
-from rlv_takeoff.config.models import Scenario, Vehicle
+from rlv_takeoff.config.scenario import Scenario
+from rlv_takeoff.config.vehicle import Vehicle
 from rlv_takeoff.core import layout as lay
 
 

@@ -10,10 +10,12 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from rlv_takeoff.config.base import merge_tables
 from rlv_takeoff.config.consistency import check_faults, initial_phase
 from rlv_takeoff.config.errors import ConfigError
 from rlv_takeoff.config.keys import nest
-from rlv_takeoff.config.models import Scenario, Vehicle, VehicleSpec, merge_tables, vehicle_table
+from rlv_takeoff.config.scenario import Scenario
+from rlv_takeoff.config.vehicle import Vehicle, VehicleSpec, vehicle_table
 
 DEFAULT_VEHICLE = "defaults/vehicle.toml"
 Overrides = Mapping[str, Any] | Iterable[tuple[str, Any]]

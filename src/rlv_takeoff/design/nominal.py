@@ -11,7 +11,7 @@ from collections import OrderedDict
 import numpy as np
 
 from rlv_takeoff.config import Scenario, Vehicle, override
-from rlv_takeoff.config.models import (
+from rlv_takeoff.config.scenario import (
     Faults,
     Forces,
     GroundEffect,

@@ -13,7 +13,8 @@ from threadpoolctl import threadpool_limits
 from rlv_takeoff.config.consistency import check_faults, filled, initial_phase
 from rlv_takeoff.config.errors import ConfigError
 from rlv_takeoff.config.keys import value_at
-from rlv_takeoff.config.models import Scenario, Vehicle, sensor_keys
+from rlv_takeoff.config.scenario import Scenario, sensor_keys
+from rlv_takeoff.config.vehicle import Vehicle
 from rlv_takeoff.core import layout as lay
 from rlv_takeoff.core.plant.frames import quat_from_euler
 from rlv_takeoff.core.plant.gear import ANTISKID_EFFICIENCY, KT, WET_BRAKING
