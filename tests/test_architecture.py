@@ -19,7 +19,7 @@ CORE = ROOT / "src" / "rlv_takeoff" / "core"
 
 def test_the_columns_doc_is_the_generated_table():
     text = (ROOT / "docs" / "columns.md").read_text()
-    block = re.search(r"<!-- generated from core/layout.py: Log -->\n(.*?)\n<!-- end", text, re.S)
+    block = re.search(r"<!-- generated from core/layout: Log -->\n(.*?)\n<!-- end", text, re.S)
     assert block and block.group(1) == lay.markdown_table(lay.Log), (
         "docs/columns.md is out of date: regenerate its table (see the file)"
     )
