@@ -21,7 +21,8 @@ from typer.testing import CliRunner
 from rlv_takeoff import load_results, simulate
 from rlv_takeoff.cli.main import app
 from rlv_takeoff.core._jit import CACHE_DIR, core_digest
-from rlv_takeoff.studies.campaign import execute, read_table, run_campaign
+from rlv_takeoff import run_campaign  # the public one: the campaign and its report
+from rlv_takeoff.studies.campaign import execute, read_table
 from rlv_takeoff.studies.campaign.execute import Job, run_case
 from rlv_takeoff.studies.campaign.runner import unfinished
 from rlv_takeoff.studies.campaign.spec import load_spec

@@ -30,8 +30,8 @@ from rlv_takeoff.studies.envelope import (
     values,
     write_envelope,
 )
-from rlv_takeoff.views.figures import ENVELOPE_FIGURES, draw_envelope
-from rlv_takeoff.views.report import envelope_section
+from rlv_takeoff.studies.envelope_figures import ENVELOPE_FIGURES, draw_envelope
+from rlv_takeoff.views.sections.envelope import envelope_section
 
 DOC = Path(__file__).parent.parent / "docs" / "envelope.md"
 runner = CliRunner()

@@ -15,7 +15,7 @@ import pytest
 from typer.testing import CliRunner
 
 import rlv_takeoff.cli.main as cli
-import rlv_takeoff.cli.reproduce as reproduce
+import rlv_takeoff.studies.paper as paper
 from fake_run import COLUMNS, fake_result
 from rlv_takeoff import load_results, write_results
 from rlv_takeoff.core import entry as kernel
@@ -30,7 +30,8 @@ def snapshot(folder: Path) -> dict[str, bytes]:
 
 
 def old_results(folder: Path) -> Path:
-    """A run folder as the version before manifests wrote it."""
+    """A run folder without a manifest: the files of one, which no version wrote so (the
+    package was never released without manifests)."""
     folder.mkdir(parents=True)
     for name in ("metrics.json", "config.json", "timeseries.parquet", "timeseries.csv"):
         (folder / name).write_text("{}")
@@ -45,7 +46,7 @@ def no_simulation(monkeypatch):
         raise AssertionError("simulated before checking the output path")
 
     monkeypatch.setattr(cli, "simulate", refuse)
-    monkeypatch.setattr(reproduce, "simulate", refuse)
+    monkeypatch.setattr(paper, "simulate", refuse)  # the scenarios of reproduce
 
 
 def one_error_line(result) -> str:
@@ -179,18 +180,17 @@ def test_a_folder_of_the_other_kind_is_replaced_only_with_force(tmp_path, no_sim
     assert not (repro / "report.html").exists()
 
 
-def test_a_manifest_without_a_list_is_read_by_the_names_of_the_files(tmp_path):
-    """A folder of the version before the list: its files are known by name."""
+def test_a_run_manifest_without_its_list_is_not_one_staged_wrote(tmp_path):
+    """Every folder ``staged`` writes lists its files; one whose manifest lists none is not
+    guessed at by the names of its files (no version wrote one), even with force."""
     out = run_folder(tmp_path / "r")
     manifest = json.loads((out / MANIFEST).read_text())
     del manifest["files"], manifest["runs"]
     (out / MANIFEST).write_text(json.dumps(manifest))
-    (out / "notes.txt").write_text("mine")
-    with pytest.raises(OutputPathError, match=r"did not write \(notes\.txt\)"):
+    before = snapshot(out)
+    with pytest.raises(OutputPathError, match="a run folder of rlv-takeoff; choose another"):
         write_results(fake_result(), out, force=True)
-    (out / "notes.txt").unlink()
-    write_results(fake_result(), out)
-    assert "files" in json.loads((out / MANIFEST).read_text())
+    assert snapshot(out) == before
 
 
 def test_a_folder_of_another_command_is_never_replaced(tmp_path):
@@ -231,38 +231,38 @@ def test_write_results_replaces_only_what_it_may(tmp_path):
     with pytest.raises(OutputPathError, match=r"did not write \(stale\.txt\)"):
         write_results(r, empty, force=True)
     assert (empty / "stale.txt").is_file()
-    old = old_results(tmp_path / "old")
-    with pytest.raises(OutputPathError, match="--force"):
-        write_results(r, old)
-    assert (old / "timeseries.csv").is_file()
-    write_results(r, old, force=True, csv=False)
-    assert (old / MANIFEST).is_file() and not (old / "timeseries.csv").exists()
-    (old_results(tmp_path / "mixed") / "thesis.tex").write_text("x")  # not only ours
-    with pytest.raises(OutputPathError, match=r"holds thesis\.tex, config\.json"):
-        write_results(r, tmp_path / "mixed", force=True)
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["empty", "foreign", "mixed", "old"]
+    old = old_results(tmp_path / "old")  # no manifest: not the tool's, whatever it holds
+    for force in (False, True):
+        with pytest.raises(OutputPathError, match=r"not a results folder .*holds config\.json"):
+            write_results(r, old, force=force)
+    assert (old / "timeseries.csv").is_file() and not (old / MANIFEST).exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["empty", "foreign", "old"]
 
 
-def test_an_old_results_folder_needs_force_on_the_command_line(tmp_path, monkeypatch):
+def test_a_folder_without_manifest_is_never_replaced_from_the_command_line(tmp_path, monkeypatch):
     monkeypatch.setattr(cli, "simulate", lambda *a: fake_result(outcome="success"))
     old = old_results(tmp_path / "old")
-    line = one_error_line(runner.invoke(cli.app, ["run", "nominal", "--out", str(old)]))
-    assert "older rlv-takeoff" in line and "--force" in line
-    result = runner.invoke(cli.app, ["run", "nominal", "--out", str(old), "--force"])
-    assert result.exit_code == 0, result.output
-    assert (old / MANIFEST).is_file()
+    for force in ((), ("--force",)):
+        line = one_error_line(runner.invoke(cli.app, ["run", "nominal", "--out", str(old), *force]))
+        assert "not a results folder of rlv-takeoff" in line
+    assert not (old / MANIFEST).exists()
 
 
-def test_an_old_reproduce_folder_counts_as_old_results(tmp_path):
+def test_a_reproduce_folder_without_manifest_is_no_reproduce_folder(tmp_path):
     out = tmp_path / "results"
     old_results(out / "nominal")
     (out / "figures").mkdir()
     (out / "report.html").write_text("<html>")
-    with pytest.raises(OutputPathError, match="--force"):
-        write_results(fake_result(), out)
-    (out / "thesis.tex").write_text("x")  # then it is not only ours
-    with pytest.raises(OutputPathError, match=r"thesis\.tex"):
+    with pytest.raises(OutputPathError, match=r"not a results folder .*figures, nominal"):
         write_results(fake_result(), out, force=True)
+
+
+def test_a_nominal_only_in_csv_is_no_nominal(tmp_path):
+    """load_results reads the Parquet nominal that every version wrote; a CSV copy alone is
+    not read as one."""
+    out = write_results(fake_result(), tmp_path / "r")
+    pd.DataFrame({"t_s": [0.0, 1.0]}).to_csv(out / "nominal.csv", index=False)
+    assert load_results(out).nominal is None
 
 
 @pytest.mark.parametrize("umask", [0o022, 0o027])
@@ -348,7 +348,7 @@ def test_ctrl_c_in_reproduce_leaves_the_previous_results_whole(tmp_path, monkeyp
         done.append(1)
         return fake_result(rows=5)
 
-    monkeypatch.setattr(reproduce, "simulate", simulate_twice)
+    monkeypatch.setattr(paper, "simulate", simulate_twice)
     assert_unchanged(out, before, runner.invoke(cli.app, ["reproduce", "--out", str(out)]))
     assert len(done) == 2
 

@@ -13,10 +13,10 @@ from typer.testing import CliRunner
 from helpers import scenario
 from rlv_takeoff import load_scenario, simulate, write_results
 from rlv_takeoff.cli.main import app
-from rlv_takeoff.cli.reproduce import run_scenarios
 from rlv_takeoff.files.results import load_results
-from rlv_takeoff.studies.paper import FINDINGS, finding
-from rlv_takeoff.views.report import format_value, write_report
+from rlv_takeoff.studies.paper import FINDINGS, finding, run_scenarios
+from rlv_takeoff.studies.text import format_value
+from rlv_takeoff.views.report import write_report
 
 runner = CliRunner()
 

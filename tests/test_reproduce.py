@@ -14,17 +14,16 @@ import rlv_takeoff.cli.main as cli
 from rlv_takeoff.cli.main import app
 from rlv_takeoff.cli.reproduce import ENVELOPE_POINTS, load_folder
 from rlv_takeoff.files.results import check_output, load_results
+from rlv_takeoff.scenarios import BEYOND_SCENARIOS, PAPER_SCENARIOS
 from rlv_takeoff.studies.envelope import ROWS, load_envelope
-from rlv_takeoff.studies.paper import PAPER_SCENARIOS
+from rlv_takeoff.studies.envelope_figures import ENVELOPE_FIGURES
 from rlv_takeoff.views.figures import (
-    ENVELOPE_FIGURES,
     FIGURES,
     MARKED_EVENTS,
     draw,
     overview,
     time_window,
 )
-from rlv_takeoff.views.report import BEYOND_SCENARIOS
 
 pytestmark = pytest.mark.slow  # whole reproduces and campaigns
 

@@ -25,7 +25,7 @@ _EXPORTS = {
     "write_results": "files.results",
     "Result": "simulation.flight",
     "simulate": "simulation.flight",
-    "run_campaign": "studies.campaign",
+    "run_campaign": "views.campaign",  # the campaign, with its report written
     "linearize": "analysis.linear",
     "iosystem": "analysis.linear",
     "controller_lti": "analysis.lti",
@@ -55,7 +55,7 @@ if TYPE_CHECKING:
     from rlv_takeoff.config import ConfigError, Scenario, Vehicle, load_scenario, load_vehicle
     from rlv_takeoff.files.results import RunResults, load_results, write_results
     from rlv_takeoff.simulation.flight import Result, simulate
-    from rlv_takeoff.studies.campaign import run_campaign
+    from rlv_takeoff.views.campaign import run_campaign
 
 
 def __getattr__(name: str) -> Any:

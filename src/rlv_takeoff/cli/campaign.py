@@ -25,6 +25,8 @@ from rich.text import Text
 
 from rlv_takeoff.config import ConfigError
 from rlv_takeoff.files.results import OutputPathError, check_output, write_results
+from rlv_takeoff.studies.campaign import CASES
+from rlv_takeoff.studies.progress import Tick
 
 campaign_app = typer.Typer(
     no_args_is_help=True,
@@ -72,6 +74,12 @@ class _Bar:
             transient=False,
         )
         self.tasks: dict[str, TaskID] = {}
+
+    def __call__(self, tick: Tick) -> None:
+        if tick.what == CASES:
+            self.cases(tick.done, tick.total or 0, tick.failed)
+        else:
+            self.step(tick.what, tick.done, tick.total or 0)
 
     def cases(self, done: int, total: int, failed: int) -> None:
         if "campaign" not in self.tasks:
@@ -149,9 +157,9 @@ def run(
     report."""
     from rlv_takeoff.studies.campaign import store
     from rlv_takeoff.studies.campaign.execute import CampaignError
-    from rlv_takeoff.studies.campaign.runner import run_campaign
     from rlv_takeoff.studies.campaign.spec import Campaign, load_spec, with_runs
     from rlv_takeoff.studies.campaign.stats import proportion, success_flags
+    from rlv_takeoff.views.campaign import run_campaign
 
     bar = _Bar()
     try:
@@ -164,8 +172,7 @@ def run(
                 scheduler=scheduler,
                 resume=resume,
                 chunk_size=chunk_size,
-                progress=bar.cases,
-                steps=bar.step,
+                progress=bar,
             )
         finally:
             bar.stop()

@@ -33,36 +33,8 @@ if TYPE_CHECKING:
 
 TOOL = "rlv-takeoff"
 MANIFEST = "manifest.json"
-KINDS = ("run", "reproduce", "envelope", "field-length", "baselines", "analysis")
-# what `plot` adds to a folder of each kind, beside the files its manifest lists
-PLOT_FILES = {
-    "run": ("overview.png",),
-    "reproduce": ("report.html", "figures/*.png"),
-    "envelope": (),
-    "field-length": (),
-    "baselines": (),
-    "analysis": (),
-}
-# what a folder holds whose manifest lists no files (versions before the list, or before
-# manifests): a run folder these files, a reproduce folder run folders named by the paper's
-# scenarios, report.html and figures/
-_OLD_FILES = {
-    "run": (
-        "metrics.json",
-        "config.json",
-        "timeseries.parquet",
-        "timeseries.csv",
-        "events.json",
-        "nominal.parquet",
-        "nominal.csv",
-    ),
-    "reproduce": (),
-    "envelope": (),  # every envelope folder has its list
-    "field-length": (),  # and every field-length folder
-    "baselines": (),  # and every baselines folder
-    "analysis": (),  # and every analysis folder
-}
-_OLD_RUN = _OLD_FILES["run"][:3]  # what every run folder holds
+# what `plot` adds to a run or a reproduce folder, beside the files its manifest lists
+PLOT_FILES = {"run": ("overview.png",), "reproduce": ("report.html", "figures/*.png")}
 # what a campaign folder (campaign/store.py) holds: its files, and run folders of kept cases
 CAMPAIGN_FILES, CAMPAIGN_RUNS = ("campaign.toml", "report.html", "runs/part-*.parquet"), "cases/*"
 # the file that marks a staging folder (``.NAME.staging-XXXXXXXX``) as this tool's and names
@@ -93,7 +65,7 @@ class RunResults:
     nominal: pd.DataFrame | None
 
 
-def _manifest(folder: Path) -> dict[str, Any] | None:
+def read_manifest(folder: Path) -> dict[str, Any] | None:
     """The manifest of a folder this tool wrote, else None."""
     try:
         data = json.loads((folder / MANIFEST).read_text())
@@ -102,35 +74,26 @@ def _manifest(folder: Path) -> dict[str, Any] | None:
     return data if isinstance(data, dict) and data.get("tool") == TOOL else None
 
 
-def _kind(folder: Path, manifest: dict[str, Any] | None) -> str | None:
-    """ "run", "reproduce" (or another kind of this tool's) as the manifest says; for a folder
-    without one, what a version before manifests would have written there, else None."""
-    if manifest is not None:
-        return str(manifest.get("kind"))
-    if all((folder / name).is_file() for name in _OLD_RUN):
-        return "run"
-    return "reproduce" if (folder / "report.html").is_file() else None
+def _staged(manifest: dict[str, Any] | None) -> bool:
+    """Whether a folder of this manifest was written by ``staged``: it lists its files (a
+    campaign folder, which grows in place, lists none)."""
+    return manifest is not None and isinstance(manifest.get("files"), list)
 
 
-def _accounted(kind: str, manifest: dict[str, Any] | None) -> tuple[list[str], list[str]]:
-    """(patterns of the files, run subfolders) that a ``kind`` folder of this tool holds: what
-    its manifest lists, or without a list what older versions wrote; and what `plot` adds."""
-    if kind == "campaign":
+def _accounted(manifest: dict[str, Any]) -> tuple[list[str], list[str]]:
+    """(patterns of the files, run subfolders) that a folder of this tool holds: what its
+    manifest lists (a campaign folder: its files and kept cases), and what `plot` adds."""
+    kind = str(manifest.get("kind"))
+    if not _staged(manifest):
         return [MANIFEST, *CAMPAIGN_FILES], [CAMPAIGN_RUNS]
-    if manifest is not None and isinstance(manifest.get("files"), list):
-        files, runs = manifest["files"], manifest.get("runs", [])
-    else:
-        from rlv_takeoff.studies.paper import PAPER_SCENARIOS  # here: paper.py imports this module
-
-        files = _OLD_FILES[kind]
-        runs = PAPER_SCENARIOS if kind == "reproduce" else ()
-    return [MANIFEST, *files, *PLOT_FILES[kind]], [str(r) for r in runs]
+    files, runs = manifest["files"], manifest.get("runs", [])
+    return [MANIFEST, *files, *PLOT_FILES.get(kind, ())], [str(r) for r in runs]
 
 
-def _unaccounted(folder: Path, kind: str, manifest: dict[str, Any] | None) -> list[str]:
-    """What ``folder``, a ``kind`` folder of this tool, holds that the tool did not write:
-    paths relative to it, a folder with nothing of the tool's in it as "name/"."""
-    patterns, runs = _accounted(kind, manifest)
+def _unaccounted(folder: Path, manifest: dict[str, Any]) -> list[str]:
+    """What ``folder``, a folder of this tool with ``manifest``, holds that the tool did not
+    write: paths relative to it, a folder with nothing of the tool's in it as "name/"."""
+    patterns, runs = _accounted(manifest)
     found: list[str] = []
 
     def walk(here: Path, rel: str) -> None:
@@ -141,10 +104,8 @@ def _unaccounted(folder: Path, kind: str, manifest: dict[str, Any] | None) -> li
             elif entry.is_file():
                 if not any(fnmatchcase(name, p) for p in patterns):
                     found.append(name)
-            elif any(fnmatchcase(name, r) for r in runs) and (
-                sub_kind := _kind(entry, sub := _manifest(entry))
-            ) in ("run", "campaign", "envelope", "field-length", "baselines", "analysis"):
-                found.extend(f"{name}/{p}" for p in _unaccounted(entry, sub_kind, sub))
+            elif any(fnmatchcase(name, r) for r in runs) and (sub := read_manifest(entry)):
+                found.extend(f"{name}/{p}" for p in _unaccounted(entry, sub))
             elif any(p.startswith(f"{name}/") for p in (*patterns, *runs)):
                 walk(entry, f"{name}/")
             else:
@@ -190,36 +151,28 @@ def _refusal(out: Path, kind: str, force: bool) -> str | None:
     entries = sorted(p.name for p in out.iterdir())
     if not entries:
         return None
-    manifest = _manifest(out)
-    found = _kind(out, manifest)
-    if manifest is not None and found not in KINDS:
-        return f"a {found} folder of rlv-takeoff; choose another --out"
-    foreign = _unaccounted(out, found, manifest) if found in KINDS else entries
-    if foreign and manifest is not None:
-        return f"holds files rlv-takeoff did not write ({_listing(foreign)}); choose another --out"
-    if foreign:  # what a results folder would not hold first
-        tops = {name.split("/")[0] for name in foreign}
-        held = sorted(entries, key=lambda name: (name not in tops, name))
-        return (
-            f"not a results folder of rlv-takeoff (it holds {_listing(held)}); "
-            "choose another output folder"
-        )
-    if force:
-        return None
+    manifest = read_manifest(out)
     if manifest is None:
         return (
-            "a results folder of an older rlv-takeoff (no manifest.json); use --force to replace it"
+            f"not a results folder of rlv-takeoff (it holds {_listing(entries)}); "
+            "choose another output folder"
         )
-    if found != kind:
+    found = manifest.get("kind")
+    if not _staged(manifest):
+        return f"a {found} folder of rlv-takeoff; choose another --out"
+    foreign = _unaccounted(out, manifest)
+    if foreign:
+        return f"holds files rlv-takeoff did not write ({_listing(foreign)}); choose another --out"
+    if not force and found != kind:
         return f"a {found} folder of rlv-takeoff, not a {kind} folder; use --force to replace it"
     return None
 
 
 def check_output(out: Path | str, *, kind: str = "run", force: bool = False) -> None:
-    """Raise OutputPathError unless ``out`` may be written as a ``kind`` folder (one of
-    ``KINDS``): it does not exist, or is an empty folder or a results folder this tool wrote
-    that holds nothing else (one of the other kind, or of an older version without manifest,
-    only with ``force``); a folder can be made in its parent, and it holds no current folder."""
+    """Raise OutputPathError unless ``out`` may be written as a ``kind`` folder (``run``,
+    ``reproduce`` or a study's, ``studies.kinds()``): it does not exist, or is an empty folder
+    or a folder that ``staged`` wrote and that holds nothing else (one of another kind only
+    with ``force``); a folder can be made in its parent, and it holds no current folder."""
     try:
         why = _refusal(Path(out), kind, force)
     except OSError as exc:
@@ -305,10 +258,11 @@ def _inventory(stage: Path) -> dict[str, list[str]]:
 @contextmanager
 def staged(out: Path | str, kind: str, *, force: bool = False) -> Iterator[Path]:
     """A new hidden folder beside ``out`` to fill; when the block ends it gets the manifest
-    (``kind``: one of ``KINDS``, and the list of what the block wrote) and takes the place
-    of ``out``, which is checked before and again at the swap (``check_output``). If the block
-    raises or is interrupted, the staging folder is removed and ``out`` is left as it was; if
-    the process is killed, the next ``staged`` in the same folder removes it."""
+    (``kind``: that of the command writing it, and the list of what the block wrote) and
+    takes the place of ``out``, which is checked before and again at the swap
+    (``check_output``). If the block raises or is interrupted, the staging folder is removed
+    and ``out`` is left as it was; if the process is killed, the next ``staged`` in the same
+    folder removes it."""
     out = Path(out)
     check_output(out, kind=kind, force=force)
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -369,11 +323,20 @@ def write_results(
 
 
 def _read_nominal(folder: Path) -> pd.DataFrame | None:
-    if (folder / "nominal.parquet").is_file():
-        return pd.read_parquet(folder / "nominal.parquet")
-    if (folder / "nominal.csv").is_file():  # older versions wrote only CSV
-        return pd.read_csv(folder / "nominal.csv")
-    return None
+    path = folder / "nominal.parquet"
+    return pd.read_parquet(path) if path.is_file() else None
+
+
+def write_atomic(path: Path, text: str) -> None:
+    """``text`` into ``path`` whole or not at all: written beside it, then swapped in; an
+    ``OSError`` leaves nothing of the attempt."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}")
+    try:
+        tmp.write_text(text, encoding="utf-8")
+        os.replace(tmp, path)
+    except OSError:
+        tmp.unlink(missing_ok=True)
+        raise
 
 
 def load_results(folder: Path | str) -> RunResults:

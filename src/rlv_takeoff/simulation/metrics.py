@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from collections import Counter
-from typing import Any
+from typing import Any, Literal, NamedTuple
 
 import numpy as np
 
@@ -43,76 +43,108 @@ DESIGN_FAILED = "nominal_design_failed"
 # the log's decision column: a core/layout.py Decision, by name (none before a failure)
 DECISIONS = {d.value: d.name.lower() for d in Decision if d != Decision.NONE}
 
-# every metric: (unit, what it is); metrics.json holds them in this order, docs/metrics.md
-# lists them (a test checks both)
-METRICS: dict[str, tuple[str, str]] = {
-    "outcome": (
+
+class Metric(NamedTuple):
+    """A metric's declaration: its unit, what it is, and its type: a number (``float``, None
+    when not measured), a count (``int``), a yes/no (``bool``) or words (``str``), as in
+    metrics.json and the columns of a campaign's table."""
+
+    unit: str
+    doc: str
+    type: Literal["float", "int", "bool", "str"] = "float"
+
+
+# every metric, computed by ``takeoff_metrics``; metrics.json holds them in this order,
+# docs/metrics.md lists them (a test checks both)
+METRICS: dict[str, Metric] = {
+    "outcome": Metric(
         "-",
         "success, failure or stopped (a rejected takeoff stopped on the runway); "
         "completed for a run that is no takeoff",
+        "str",
     ),
-    "takeoff": ("-", "the run starts on the runway (else it gets no takeoff verdict)"),
-    "success": ("-", "a safe outcome: the safe altitude after a lift-off, or stopped"),
-    "failure_reason": ("-", "why it failed, in words (null on success)"),
-    "status": ("-", "how the run ended (core/layout.py Status)"),
-    "lifted_off": ("-", "it left the runway"),
-    "t_liftoff_s": ("s", "the lift-off: the last one, after which it stays airborne"),
-    "V_liftoff_mps": ("m/s", "ground speed at the last lift-off"),
-    "X_liftoff_m": ("m", "distance from brake release to the last lift-off"),
-    "Y_liftoff_m": ("m", "lateral offset at the last lift-off"),
-    "t_first_liftoff_s": ("s", "the first lift-off (earlier than the last after a skip)"),
-    "V_first_liftoff_mps": ("m/s", "ground speed at the first lift-off"),
-    "X_first_liftoff_m": ("m", "distance to the first lift-off"),
-    "recontacts": ("-", "touch-downs of the main gear after a lift-off (0: a clean takeoff)"),
-    "t_rotation_s": ("s", "the nose wheel leaves the runway (the first time)"),
-    "V_rotation_mps": ("m/s", "ground speed at the rotation"),
-    "X_rotation_m": ("m", "distance at the rotation"),
-    "t_H_safe_s": ("s", "the safe altitude (run.stop_at_H_m) is reached"),
-    "t_engine_failure_s": ("s", "an engine fails"),
-    "V_EF_mps": ("m/s", "airspeed at the engine failure"),
-    "V_recognition_mps": ("m/s", "airspeed when the failure is recognised"),
-    "X_recognition_m": ("m", "distance when the failure is recognised"),
-    "decision": ("-", "go or stop after a recognised engine failure (null before one)"),
-    "X_stop_m": ("m", "where a rejected takeoff stopped"),
-    "V_H_safe_mps": ("m/s", "ground speed at the safe altitude"),
-    "X_screen_m": (
+    "takeoff": Metric(
+        "-", "the run starts on the runway (else it gets no takeoff verdict)", "bool"
+    ),
+    "success": Metric(
+        "-", "a safe outcome: the safe altitude after a lift-off, or stopped", "bool"
+    ),
+    "failure_reason": Metric("-", "why it failed, in words (null on success)", "str"),
+    "status": Metric("-", "how the run ended (core/layout.py Status)", "str"),
+    "lifted_off": Metric("-", "it left the runway", "bool"),
+    "t_liftoff_s": Metric("s", "the lift-off: the last one, after which it stays airborne"),
+    "V_liftoff_mps": Metric("m/s", "ground speed at the last lift-off"),
+    "X_liftoff_m": Metric("m", "distance from brake release to the last lift-off"),
+    "Y_liftoff_m": Metric("m", "lateral offset at the last lift-off"),
+    "t_first_liftoff_s": Metric("s", "the first lift-off (earlier than the last after a skip)"),
+    "V_first_liftoff_mps": Metric("m/s", "ground speed at the first lift-off"),
+    "X_first_liftoff_m": Metric("m", "distance to the first lift-off"),
+    "recontacts": Metric(
+        "-", "touch-downs of the main gear after a lift-off (0: a clean takeoff)", "int"
+    ),
+    "t_rotation_s": Metric("s", "the nose wheel leaves the runway (the first time)"),
+    "V_rotation_mps": Metric("m/s", "ground speed at the rotation"),
+    "X_rotation_m": Metric("m", "distance at the rotation"),
+    "t_H_safe_s": Metric("s", "the safe altitude (run.stop_at_H_m) is reached"),
+    "t_engine_failure_s": Metric("s", "an engine fails"),
+    "V_EF_mps": Metric("m/s", "airspeed at the engine failure"),
+    "V_recognition_mps": Metric("m/s", "airspeed when the failure is recognised"),
+    "X_recognition_m": Metric("m", "distance when the failure is recognised"),
+    "decision": Metric(
+        "-", "go or stop after a recognised engine failure (null before one)", "str"
+    ),
+    "X_stop_m": Metric("m", "where a rejected takeoff stopped"),
+    "V_H_safe_mps": Metric("m/s", "ground speed at the safe altitude"),
+    "X_screen_m": Metric(
         "m",
         f"distance at the {SCREEN_HEIGHT_M} m (35 ft) screen height of the CG, "
         "the first step airborne at or above it after the last lift-off",
     ),
-    "V_screen_mps": ("m/s", "ground speed at the screen height"),
-    "max_pitch_deg": ("deg", "largest pitch"),
-    "max_alpha_deg": ("deg", "largest angle of attack"),
-    "tail_strike": ("-", "the run ended in a tail strike"),
-    "min_tail_clearance_m": ("m", "least height of the tail point above the runway"),
-    "max_abs_Y_ground_m": ("m", "largest lateral offset on the runway"),
-    "psi_liftoff_deg": ("deg", "yaw at the last lift-off"),
-    "max_abs_beta_deg": ("deg", f"largest sideslip above {BETA_MIN_AIRSPEED_MPS} m/s airspeed"),
-    "max_abs_roll_deg": ("deg", "largest roll"),
-    "Y_final_m": ("m", "lateral offset at the end"),
-    "min_main_leg_load_N": ("N", "least load of a main leg on the runway"),
-    "fuel_used_kg": ("kg", "propellant burnt"),
-    "t_end_s": ("s", "time at the end of the run"),
+    "V_screen_mps": Metric("m/s", "ground speed at the screen height"),
+    "max_pitch_deg": Metric("deg", "largest pitch"),
+    "max_alpha_deg": Metric("deg", "largest angle of attack"),
+    "tail_strike": Metric("-", "the run ended in a tail strike", "bool"),
+    "min_tail_clearance_m": Metric("m", "least height of the tail point above the runway"),
+    "max_abs_Y_ground_m": Metric("m", "largest lateral offset on the runway"),
+    "psi_liftoff_deg": Metric("deg", "yaw at the last lift-off"),
+    "max_abs_beta_deg": Metric(
+        "deg", f"largest sideslip above {BETA_MIN_AIRSPEED_MPS} m/s airspeed"
+    ),
+    "max_abs_roll_deg": Metric("deg", "largest roll"),
+    "Y_final_m": Metric("m", "lateral offset at the end"),
+    "min_main_leg_load_N": Metric("N", "least load of a main leg on the runway"),
+    "fuel_used_kg": Metric("kg", "propellant burnt"),
+    "t_end_s": Metric("s", "time at the end of the run"),
 }
 # the closed loop's: the TLC check (22)-(23) and the errors against the nominal
-TRACKING: dict[str, tuple[str, str]] = {
-    "tlc_stability_ok": ("-", "(22)-(23) held at every guidance tick"),
-    "H_rms_error_m": (
+TRACKING: dict[str, Metric] = {
+    "tlc_stability_ok": Metric("-", "(22)-(23) held at every guidance tick", "bool"),
+    "H_rms_error_m": Metric(
         "m",
         "rms height error, once the nominal or the vehicle has left the runway (else null)",
     ),
-    "max_abs_H_error_m": ("m", "largest height error (as H_rms_error_m)"),
-    "V_rms_error_mps": ("m/s", "rms speed error over the run"),
-    "max_abs_V_error_mps": ("m/s", "largest speed error"),
-    "alpha_rms_error_deg": (
+    "max_abs_H_error_m": Metric("m", "largest height error (as H_rms_error_m)"),
+    "V_rms_error_mps": Metric("m/s", "rms speed error over the run"),
+    "max_abs_V_error_mps": Metric("m/s", "largest speed error"),
+    "alpha_rms_error_deg": Metric(
         "deg",
         "rms alpha error against its command, the pitch free (two wheels or airborne)",
     ),
-    "max_abs_alpha_correction_deg": ("deg", "largest TLC alpha correction, airborne"),
-    "max_abs_delta_e_deg": ("deg", "largest elevator"),
-    "max_abs_delta_r_deg": ("deg", "largest rudder"),
-    "max_cond_B_a": ("-", "largest cond(B_a) of TLC, airborne"),
+    "max_abs_alpha_correction_deg": Metric("deg", "largest TLC alpha correction, airborne"),
+    "max_abs_delta_e_deg": Metric("deg", "largest elevator"),
+    "max_abs_delta_r_deg": Metric("deg", "largest rudder"),
+    "max_cond_B_a": Metric("-", "largest cond(B_a) of TLC, airborne"),
 }
+# what a closed-loop run's metrics say of its nominal (``flight.nominal_metrics``)
+NOMINAL: dict[str, Metric] = {
+    "V_R_nominal_mps": Metric("m/s", "rotation speed the nominal was flown with"),
+    "t_liftoff_nominal_s": Metric("s", "lift-off of the nominal"),
+    "V_nose_lift_authority_mps": Metric(
+        "m/s", "lowest speed at which full nose-up elevator unloads the nose wheel"
+    ),
+}
+# every metric a run may carry, by name: the columns of a campaign's table (campaign/store.py)
+SCHEMA: dict[str, Metric] = {**METRICS, **TRACKING, **NOMINAL}
 
 
 def _first(events: list[dict[str, Any]], name: str) -> dict[str, Any] | None:
@@ -284,5 +316,5 @@ def tracking_metrics(stats: np.ndarray) -> dict[str, Any]:
 
 def markdown_table() -> str:
     """Every metric as a Markdown table (name, unit, meaning), for docs/metrics.md."""
-    rows = [f"| `{k}` | {u} | {doc} |" for k, (u, doc) in {**METRICS, **TRACKING}.items()]
+    rows = [f"| `{k}` | {m.unit} | {m.doc} |" for k, m in {**METRICS, **TRACKING}.items()]
     return "\n".join(["| metric | unit | meaning |", "|---|---|---|", *rows])

@@ -6,6 +6,7 @@ real-time factors (simulated seconds per wall second) and as ratios, never as pa
 from __future__ import annotations
 
 import contextlib
+import itertools
 import json
 import os
 import statistics
@@ -27,6 +28,7 @@ from rlv_takeoff.design.nominal import design_nominal
 from rlv_takeoff.design.pack import Packed, pack
 from rlv_takeoff.files.results import OutputPathError, unwritable
 from rlv_takeoff.simulation.flight import simulate
+from rlv_takeoff.studies.progress import Progress, Tick, quiet
 
 WRITTEN_BY = "rlv-takeoff bench"  # the mark of a results.json that `bench` may replace
 JSBSIM_SCRIPTS = ("scripts/c1723.xml", "scripts/B737_Runway.xml")
@@ -180,11 +182,17 @@ def jsbsim_runs(runs: int) -> dict[str, dict[str, float]] | None:
 
 
 def run_benchmark(
-    runs: int = 20, *, cold: bool = True, progress: Callable[[str], None] = lambda _: None
+    runs: int = 20, *, cold: bool = True, progress: Progress = quiet
 ) -> dict[str, Any]:
-    """Every measurement of docs/performance.md, as a dict (the keys of results.json)."""
+    """Every measurement of docs/performance.md, as a dict (the keys of results.json);
+    ``progress`` is told of each measurement as it starts (``Tick.done``: those done)."""
     scenario, vehicle = load_scenario("nominal")
-    progress("nominal closed loop")
+    count, total = itertools.count(), 8 if cold else 7
+
+    def tell(what: str) -> None:
+        progress(Tick(what, next(count), total))
+
+    tell("nominal closed loop")
     timing, t_sim, steps = closed_loop(scenario, vehicle, runs)
     res: dict[str, Any] = {
         "nominal_wall_s_median": timing.median_s,
@@ -196,25 +204,25 @@ def run_benchmark(
         "nominal_real_time_factor": t_sim / timing.median_s,
         "nominal_steps_per_s": steps / timing.median_s,
     }
-    progress("end-to-end simulate()")
+    tell("end-to-end simulate()")
     res["simulate_wall_s_median"] = time_it(
         lambda: simulate(scenario, vehicle), max(5, runs // 4)
     ).median_s
-    progress("logging off")
+    tell("logging off")
     off, _, _ = closed_loop(override(scenario, run={"log_every_steps": 0}), vehicle, runs)
     res["log_off_wall_s_median"] = off.median_s
     res["logging_overhead"] = timing.median_s / off.median_s - 1.0
-    progress("constrained MPC against the closed form")
+    tell("constrained MPC against the closed form")
     res["cmpc"] = constrained_mpc_cost(scenario, vehicle, runs)
-    progress("scaling")
+    tell("scaling")
     res["scaling"] = scaling(scenario, vehicle, max(5, runs // 4))
-    progress("start-up with a warm cache")
+    tell("start-up with a warm cache")
     start, rss = startup()
     res["startup_s"], res["peak_memory_MiB"] = start.median_s, rss
     if cold:
-        progress("first compilation (empty cache)")
+        tell("first compilation (empty cache)")
         res["first_compilation_s"] = first_compilation()
-    progress("JSBSim")
+    tell("JSBSim")
     jsb = jsbsim_runs(max(3, runs // 4))
     res["jsbsim"] = jsb
     if jsb:

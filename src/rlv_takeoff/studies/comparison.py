@@ -6,7 +6,7 @@ errors, the largest deflections, the control effort and the loop's time per step
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, get_args
@@ -16,19 +16,22 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from rlv_takeoff.config import Scenario, Vehicle, load_scenario, override
-from rlv_takeoff.config.models import Control
+from rlv_takeoff.config.scenario import Control
 from rlv_takeoff.core.layout import BETA_MIN_AIRSPEED_MPS
 from rlv_takeoff.files.results import staged
+from rlv_takeoff.scenarios import PAPER_SCENARIOS
 from rlv_takeoff.simulation.flight import Result, simulate
+from rlv_takeoff.studies import Entry, Plan
+from rlv_takeoff.studies.campaign import DISPERSION
 from rlv_takeoff.studies.envelope import ROWS, values
-from rlv_takeoff.studies.paper import PAPER_SCENARIOS
+from rlv_takeoff.studies.progress import Progress, Tick
 
 PAPER_LAWS = ("impc", "mpc")  # the paper's pitch law and lateral law (control.lateral's default)
-DISPERSION = "paper-dispersion"
 DISPERSION_RUNS = 50  # cases of the campaign per controller
 SETS = ("paper", "envelope", "dispersion")
 TABLE, SUMMARY, FIGURE = "baselines.parquet", "summary.md", "baselines.png"
-Progress = Callable[[int, int], None]
+FOLDER = "baselines"  # the folder of the controllers side by side in a reproduce output
+REPRODUCE_RUNS = 20  # paper-dispersion cases per controller there
 
 
 @dataclass(frozen=True)
@@ -44,16 +47,11 @@ class Controller:
 
     def settings(self) -> dict[str, Any]:
         """The scenario tables that select it."""
-        control: dict[str, Any] = {"pitch": self.pitch}
-        if "lateral" in Control.model_fields:
-            control["lateral"] = self.lateral
-        return {"control": control}
+        return {"control": {"pitch": self.pitch, "lateral": self.lateral}}
 
 
 def _choices(field: str) -> tuple[str, ...]:
-    """The names a ``control`` key takes (its Literal), the paper's first; one if absent."""
-    if field not in Control.model_fields:
-        return ("mpc",)
+    """The names a ``control`` key takes (its Literal), the paper's first."""
     return tuple(get_args(Control.model_fields[field].annotation))
 
 
@@ -181,7 +179,7 @@ def compare(
                 row.update(measure(result, time.perf_counter() - start))
             rows.append(row)
             if progress is not None:
-                progress(len(rows), total)
+                progress(Tick("runs", len(rows), total))
     return pd.DataFrame(rows)
 
 
@@ -276,3 +274,14 @@ def write_baselines(table: pd.DataFrame, out: Path | str, *, force: bool = False
 def load_baselines(folder: Path | str) -> pd.DataFrame:
     """The runs of a baselines folder."""
     return pd.read_parquet(Path(folder) / TABLE)
+
+
+def _reproduce(out: Path, plan: Plan, progress: Progress) -> None:
+    """The controllers side by side, ``REPRODUCE_RUNS`` dispersion cases each, into
+    ``out/FOLDER`` (none for a reduced run)."""
+    if not plan.reduced:
+        write_baselines(compare(dispersion_runs=REPRODUCE_RUNS), out / FOLDER)
+    progress(Tick("no baselines" if plan.reduced else "compared the controllers", 1, 1))
+
+
+STUDY = Entry("baselines", "baselines", 60, _reproduce)

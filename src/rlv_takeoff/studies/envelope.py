@@ -7,7 +7,7 @@ writes it as a folder: the table, the figures and a summary (docs/envelope.md)."
 from __future__ import annotations
 
 import difflib
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -18,10 +18,11 @@ import pyarrow as pa
 
 from rlv_takeoff.config import Scenario, Vehicle, load_scenario, override
 from rlv_takeoff.config.keys import nest, value_at
-from rlv_takeoff.config.models import Runway, Wind
+from rlv_takeoff.config.scenario import Runway, Wind
 from rlv_takeoff.core._jit import core_digest
 from rlv_takeoff.files.results import staged
 from rlv_takeoff.simulation.flight import simulate
+from rlv_takeoff.studies import Entry, Plan
 from rlv_takeoff.studies.campaign.effect import check_effect
 from rlv_takeoff.studies.campaign.execute import (
     Chunk,
@@ -30,13 +31,15 @@ from rlv_takeoff.studies.campaign.execute import (
     run_chunk,
     run_local,
 )
-from rlv_takeoff.views.figures import ENVELOPE_FIGURES, EnvelopeFigure, draw_envelope
-from rlv_takeoff.views.report import format_value
+from rlv_takeoff.studies.envelope_figures import ENVELOPE_FIGURES, draw_envelope, figure_path
+from rlv_takeoff.studies.progress import Progress, Tick
+from rlv_takeoff.studies.text import format_value
 
 BASE = "nominal"
 DEFAULT_POINTS = 7  # points per row of `rlv-takeoff envelope`
 TIME_LIMIT_S = 60.0  # a run still going after this is a row 'timeout' (as in a campaign)
 TABLE, SUMMARY = "envelope.parquet", "summary.md"
+FOLDER = "envelope"  # the envelope folder of a reproduce output
 NOT_SWEPT = "not_swept"  # the status of a row whose range could not be measured
 
 
@@ -163,8 +166,6 @@ _DERIVED = ("Y_excursion_m", "delta_e_limit_fraction", "delta_r_limit_fraction",
 _PLACED = ("row", "key", "label", "unit", "point", "value", "low", "high", "base_value")
 _METRICS = [name for name in COLUMNS if name not in (*_PLACED, *_DERIVED)]
 
-Progress = Callable[[int, int, int], None]  # (runs done, runs in all, failed so far)
-
 
 def select(names: str | None) -> tuple[Row, ...]:
     """The rows named in a comma-separated list (all of ``ROWS`` for None); an unknown or
@@ -241,10 +242,10 @@ def sweep(
         results.update((r["case"], r) for r in rows_done)
         failed += sum(1 for r in rows_done if not r.get("success"))
         if progress is not None:
-            progress(len(results), first, failed)
+            progress(Tick("runs", len(results), first, failed))
 
     if progress is not None:
-        progress(0, first, 0)
+        progress(Tick("runs", 0, first))
     job = Job(job_scenario(scenario), "envelope", 0, TIME_LIMIT_S, core_digest())
     if workers == 0:
         for chunk in chunks:
@@ -481,11 +482,6 @@ def write_envelope(table: pd.DataFrame, out: Path | str, *, force: bool = False)
     return out
 
 
-def figure_path(folder: Path, spec: EnvelopeFigure) -> Path:
-    """Where an envelope folder holds the figure ``spec``."""
-    return folder / "figures" / f"{spec.name}.png"
-
-
 def load_envelope(folder: Path | str) -> pd.DataFrame:
     """The table of an envelope folder."""
     return pd.read_parquet(Path(folder) / TABLE)
@@ -507,3 +503,15 @@ def markdown_tables() -> tuple[str, str]:
     columns = ["| column | unit | meaning |", "|---|---|---|"]
     columns += [f"| `{name}` | {unit} | {doc} |" for name, (unit, doc) in COLUMNS.items()]
     return "\n".join(rows), "\n".join(columns)
+
+
+def _reproduce(out: Path, plan: Plan, progress: Progress) -> None:
+    """The envelope at ``plan.envelope_points`` per row into ``out/FOLDER`` (none for a
+    reduced run or 0 points), in this process: its core is loaded and its nominal designed."""
+    points = 0 if plan.reduced else plan.envelope_points
+    if points > 0:
+        write_envelope(sweep(points=points), out / FOLDER)
+    progress(Tick(f"swept the envelope at {points} points per row", 1, 1))
+
+
+STUDY = Entry("envelope", "envelope", 30, _reproduce)

@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -17,10 +16,12 @@ import pandas as pd
 from matplotlib.figure import Figure
 from scipy.optimize import brentq
 
-from rlv_takeoff.config import Scenario, Vehicle, override
-from rlv_takeoff.core.layout import SCREEN_HEIGHT_M
+from rlv_takeoff.config import Scenario, Vehicle, load_scenario, override
+from rlv_takeoff.core.layout import SCREEN_HEIGHT_M, Phase
 from rlv_takeoff.files.results import staged
 from rlv_takeoff.simulation.flight import Result, simulate
+from rlv_takeoff.studies import Entry, Plan
+from rlv_takeoff.studies.progress import Progress, Tick
 
 SCREEN_WET_M = 4.57  # 15 ft: the screen of a wet runway's one-engine-out distance, FAR 25.113(b)
 ALLOWANCE_S = 2.0  # FAR 25.109(a)(1)(iv): a distance of 2 s at V1 is added to the stop
@@ -30,8 +31,15 @@ BALANCE_TOL_M = 1.0  # the balanced V1 is solved until accelerate-stop and -go d
 CONDITIONS = ("dry", "wet")
 DEFAULT_POINTS = 9
 V_EF_LOW = 0.4  # the sweep starts at this fraction of V_R
+# The sweep ends at the highest V_EF whose failure is still recognised before V_R (the stop
+# rejects any failure recognised below V_R): V_R less the airspeed gained while the failure is
+# recognised, measured on one run failing at V_EF_PROBE x V_R; the gain grows a little as V_EF
+# moves up from the probe, hence GAIN_MARGIN, and the top stays TOP_MARGIN_MPS below V_R.
+V_EF_PROBE = 0.8
+GAIN_MARGIN = 1.05
+TOP_MARGIN_MPS = 0.5
 TABLE, SUMMARY, FIGURE = "field-length.parquet", "field-length.json", "field-length.png"
-Progress = Callable[[int], None]
+FOLDER = "field-length"  # the field-length folder of a reproduce output, of the nominal
 
 
 def screen_distance(result: Result, height: float) -> float | None:
@@ -57,7 +65,7 @@ def _deviation(result: Result) -> float | None:
     if failed is None:
         return None
     col = {n: result.data[:, i] for i, n in enumerate(result.columns)}
-    on_ground = (col["t_s"] >= failed["t_s"]) & (col["phase"] > 1.5)
+    on_ground = (col["t_s"] >= failed["t_s"]) & (col["phase"] != Phase.AIRBORNE)
     return float(np.abs(col["Y_m"][on_ground] - failed["Y_m"]).max(initial=0.0))
 
 
@@ -71,12 +79,14 @@ class FieldLength:
 
 
 class _Runs:
-    """The runs of one scenario: a stop, a go and an all-engines stop at V1, by V_EF, each
-    V_EF and runway condition flown once."""
+    """The runs of one scenario: a stop and an all-engines stop at V1 by V_EF and runway
+    condition, and a go by V_EF (it is flown on the scenario's runway whatever the condition
+    of the stop), each flown once."""
 
     def __init__(self, scenario: Scenario, vehicle: Vehicle, progress: Progress | None) -> None:
         self.base, self.vehicle, self.progress, self.count = scenario, vehicle, progress, 0
         self._points: dict[tuple[float, str], dict[str, Any]] = {}
+        self._go: dict[float, Result] = {}
         self.aeo = self.fly(scenario)
         self.V_R = self.aeo.metrics["V_R_nominal_mps"]
 
@@ -86,8 +96,16 @@ class _Runs:
         result = simulate(override(scenario, **sections), self.vehicle)
         self.count += 1
         if self.progress is not None:
-            self.progress(self.count)
+            self.progress(Tick("runs", self.count))
         return result
+
+    def go(self, V_EF: float) -> Result:
+        """The continued takeoff after a failure at V_EF (V1 = 0), flown once."""
+        if V_EF not in self._go:
+            self._go[V_EF] = self.fly(
+                self.base, faults={"engine_out_V_mps": V_EF}, decision={"V1_mps": 0.0}
+            )
+        return self._go[V_EF]
 
     def field_row(self, V_EF: float, condition: str) -> dict[str, Any]:
         """``point`` with the distances the field length compares: ``ASD_m`` (FAR 25.109(a);
@@ -111,7 +129,7 @@ class _Runs:
         fault = {"engine_out_V_mps": V_EF}
         runway = {"condition": condition}
         stop = self.fly(self.base, faults=fault, decision={"V1_mps": self.V_R}, runway=runway)
-        go = self.fly(self.base, faults=fault, decision={"V1_mps": 0.0})
+        go = self.go(V_EF)
         m, g = stop.metrics, go.metrics
         V1 = m["V_recognition_mps"]
         row: dict[str, Any] = {
@@ -184,10 +202,10 @@ def field_length(
         )
     aeo_35 = screen_distance(runs.aeo, SCREEN_HEIGHT_M)
     assert aeo_35 is not None  # a successful takeoff climbs past the screen
-    probe = runs.point(0.8 * runs.V_R, "dry")
-    gain = (probe["V1_mps"] or 0.8 * runs.V_R) - 0.8 * runs.V_R
-    top = runs.V_R - 1.05 * gain - 0.5
-    grid = np.linspace(V_EF_LOW * runs.V_R, top, points)
+    probe = V_EF_PROBE * runs.V_R
+    grid = np.linspace(
+        V_EF_LOW * runs.V_R, top_V_EF(runs.V_R, probe, runs.point(probe, "dry")["V1_mps"]), points
+    )
     rows: list[dict[str, Any]] = []
     summary: dict[str, Any] = {
         "scenario": scenario.name,
@@ -203,6 +221,14 @@ def field_length(
     summary["V_MCG"] = _v_mcg(runs, float(grid[0]), float(grid[-1]))
     summary["runs"] = runs.count
     return FieldLength(scenario.name, pd.DataFrame(rows), summary)
+
+
+def top_V_EF(V_R: float, V_EF: float, V1: float | None) -> float:
+    """The highest V_EF the sweep flies: V_R less ``GAIN_MARGIN`` times the airspeed gained
+    while a failure at ``V_EF`` was recognised (``V1`` the airspeed at the recognition; None
+    if it was not recognised: no gain), and ``TOP_MARGIN_MPS`` below that."""
+    gain = 0.0 if V1 is None else V1 - V_EF
+    return V_R - GAIN_MARGIN * gain - TOP_MARGIN_MPS
 
 
 def _balance(
@@ -383,3 +409,14 @@ def load_field_length(folder: Path | str) -> FieldLength:
     summary = json.loads((folder / SUMMARY).read_text())
     summary.pop("findings", None)
     return FieldLength(summary["scenario"], pd.read_parquet(folder / TABLE), summary)
+
+
+def _reproduce(out: Path, plan: Plan, progress: Progress) -> None:
+    """The field length of the nominal into ``out/FOLDER`` (none for a reduced run)."""
+    if not plan.reduced:
+        nominal, vehicle = load_scenario("nominal")
+        write_field_length(field_length(nominal, vehicle), out / FOLDER)
+    progress(Tick("no field length" if plan.reduced else "computed the field length", 1, 1))
+
+
+STUDY = Entry("field-length", "field-length", 50, _reproduce)

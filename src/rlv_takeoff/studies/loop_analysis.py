@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -23,6 +22,8 @@ from rlv_takeoff.analysis.lti import law
 from rlv_takeoff.core import layout as lay
 from rlv_takeoff.files.results import staged
 from rlv_takeoff.simulation.flight import Result
+from rlv_takeoff.studies import Entry
+from rlv_takeoff.studies.progress import Progress, Tick
 
 PADE_ORDER = 2
 EVERY_S = 1.0  # spacing of the points along the run
@@ -337,10 +338,10 @@ def analyse(
     controllers: list[str],
     *,
     every_s: float = EVERY_S,
-    progress: Callable[[int, int], None] | None = None,
+    progress: Progress | None = None,
 ) -> Analysis:
     """Every loop of ``controllers`` along ``result`` (``analysis_times``) and at its key
-    points (``key_times``); ``progress(done, total)`` after each law."""
+    points (``key_times``); ``progress`` told after each law."""
     times, keys = analysis_times(result, every_s), key_times(result)
     tables: list[pd.DataFrame] = []
     points: dict[str, list[Loops]] = {label: [] for label in keys}
@@ -350,7 +351,7 @@ def analyse(
         for label, loop in zip(keys, key_loops, strict=True):
             points[label].append(loop)
         if progress is not None:
-            progress(k + 1, len(controllers))
+            progress(Tick(controller, k + 1, len(controllers)))
     table = pd.concat(tables, ignore_index=True)
     summary = {
         "scenario": result.scenario.name,
@@ -397,3 +398,6 @@ def write_analysis(analysis: Analysis, out: Path | str, *, force: bool = False) 
         step_figure(analysis.points).savefig(stage / STEP, dpi=90)
         margins_figure(analysis.table).savefig(stage / MARGINS, dpi=90)
     return out
+
+
+STUDY = Entry("analysis", "analysis", 70)  # its own command only (rlv-takeoff analyse)

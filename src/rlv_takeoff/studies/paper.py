@@ -5,12 +5,17 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from rlv_takeoff.config import Scenario
-from rlv_takeoff.files.results import RunResults
+from rlv_takeoff.config import Scenario, load_scenario, override
+from rlv_takeoff.core.layout import Phase
+from rlv_takeoff.files.results import RunResults, load_results, write_results
+from rlv_takeoff.scenarios import PAPER_SCENARIOS
+from rlv_takeoff.simulation.flight import simulate
+from rlv_takeoff.studies.progress import Progress, Tick, quiet
 
 # The copy of the paper this project was built from carries its title, abstract and index
 # terms but no author list, venue or year; those are left out rather than guessed.
@@ -19,20 +24,6 @@ PAPER_CITATION = (
     'Launch Vehicles" (journal article: TLC guidance, MPC/IMPC attitude control)'
 )
 
-PAPER_SCENARIOS = (
-    "nominal",
-    "lift-10",
-    "lift+10",
-    "drag-10",
-    "drag+10",
-    "pitch-moment-20",
-    "pitch-moment+20",
-    "lateral-offset-1m",
-    "lateral-offset-2m",
-    "crosswind",
-    "ground-effect-mpc",
-    "ground-effect-impc",
-)
 
 CLAIMS = {
     7: "The nominal takeoff rolls on three wheels, rotates, lifts off and climbs at a constant "
@@ -244,7 +235,7 @@ def _pitch(name: str) -> Callable[[dict[str, RunResults]], str]:
     def text(r: dict[str, RunResults]) -> str:
         run = r[name]
         ts = run.timeseries
-        two = ts[ts["phase"] == 2]
+        two = ts[ts["phase"] == Phase.TWO_WHEEL]
         K_lof = two["K_F_hat"].iloc[-1] if len(two) else float("nan")
         return (
             f"Reaches {_cfg(run, 'run', 'stop_at_H_m'):.0f} m at "
@@ -264,13 +255,14 @@ def _pitch(name: str) -> Callable[[dict[str, RunResults]], str]:
 def _settle(run: RunResults, frac: float) -> tuple[float, float]:
     """(X, t) from which the runway offset stays below ``frac`` of its start, on the ground."""
     ts = run.timeseries
-    ts = ts[ts["phase"] > 1.5]
+    ts = ts[ts["phase"] != Phase.AIRBORNE]
     Y0 = abs(ts["Y_m"].iloc[0])
     big = np.nonzero(np.abs(ts["Y_m"].to_numpy()) > frac * Y0)[0]
     i = min(int(big[-1]) + 1, len(ts) - 1) if big.size else 0
     return float(ts["X_m"].iloc[i]), float(ts["t_s"].iloc[i])
 
 
+K_F_SETTLE_S = 1.0  # s of free pitch the K_F estimate is given to converge before Fig. 17 reads it
 SETTLED = 0.1  # an offset counts as corrected below this fraction of its start
 BETA_SETTLED_DEG = 0.5  # sideslip counts as rejected below this
 
@@ -329,7 +321,7 @@ def _fig15(r: dict[str, RunResults]) -> str:
 
 def _fig16(r: dict[str, RunResults]) -> str:
     ts = r["crosswind"].timeseries
-    ground = ts[ts["phase"] > 1.5]
+    ground = ts[ts["phase"] != Phase.AIRBORNE]
     diff = (ground["P_ml_N"] - ground["P_mr_N"]).abs().max() / 1e3
     roll = ground["roll_deg"].abs().max()
     return (
@@ -345,8 +337,9 @@ def _fig17(r: dict[str, RunResults]) -> str:
     de_m, de_i = _m(mpc, "max_abs_delta_e_deg"), _m(impc, "max_abs_delta_e_deg")
     ts = impc.timeseries
     H_ge = _cfg(impc, "ground_effect", "H_ge_m")
-    free = ts[(ts["phase"] < 2.5) & (ts["H_m"] < H_ge)]
-    err = float(((free["K_F_hat"] / free["k_ge_true"]) - 1.0).abs().iloc[100:].max()) * 100
+    free = ts[(ts["phase"] != Phase.THREE_WHEEL) & (ts["H_m"] < H_ge)]
+    settled = free[free["t_s"] >= free["t_s"].iloc[0] + K_F_SETTLE_S]
+    err = float(((settled["K_F_hat"] / settled["k_ge_true"]) - 1.0).abs().max()) * 100
     return (
         f"IMPC peaks at {de_i:.1f} deg of elevator against {de_m:.1f} deg for MPC "
         f"({_more_or_less(de_i, de_m)}), tracks alpha to "
@@ -354,7 +347,7 @@ def _fig17(r: dict[str, RunResults]) -> str:
         f"{_m(mpc, 'alpha_rms_error_deg'):.3f} and H to {_m(impc, 'H_rms_error_m'):.2f} m "
         f"against {_m(mpc, 'H_rms_error_m'):.2f} m rms; its K_F estimate stays within "
         f"{err:.1f} % of the true factor in ground effect (below {H_ge:g} m) after the "
-        "first second of free pitch."
+        f"first {K_F_SETTLE_S:g} s of free pitch."
     )
 
 
@@ -405,3 +398,24 @@ def finding(number: int, runs: dict[str, RunResults]) -> str:
             + "."
         )
     return spec.text(runs)
+
+
+def run_scenarios(
+    out: Path,
+    names: tuple[str, ...] = PAPER_SCENARIOS,
+    t_end_s: float | None = None,
+    csv: bool = False,
+    progress: Progress = quiet,
+) -> dict[str, RunResults]:
+    """Simulate each built-in scenario into ``out/NAME`` (with CSV copies if ``csv``) and read
+    the folders back, telling ``progress`` "simulated NAME" after each; ``t_end_s`` caps the
+    simulated time (a reduced run)."""
+    runs = {}
+    for k, name in enumerate(names, 1):
+        scenario, vehicle = load_scenario(name)
+        if t_end_s is not None:
+            scenario = override(scenario, run={"t_end_s": min(t_end_s, scenario.run.t_end_s)})
+        write_results(simulate(scenario, vehicle), out / name, csv=csv)
+        runs[name] = load_results(out / name)
+        progress(Tick(f"simulated {name}", k, len(names)))
+    return runs

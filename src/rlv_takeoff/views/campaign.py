@@ -5,9 +5,7 @@ body is also an HTML fragment (``report_section``) for other reports to embed.""
 
 from __future__ import annotations
 
-import base64
 import html
-import io
 from pathlib import Path
 from typing import Any
 
@@ -15,47 +13,25 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from rlv_takeoff.files.results import OutputPathError
-from rlv_takeoff.studies.campaign import stats
+from rlv_takeoff.files.results import OutputPathError, write_atomic
+from rlv_takeoff.studies.campaign import runner, stats
 from rlv_takeoff.studies.campaign.execute import NOT_SIMULATED
-from rlv_takeoff.studies.campaign.spec import Campaign, stored_campaign
+from rlv_takeoff.studies.campaign.spec import Campaign, CampaignSpec, stored_campaign
 from rlv_takeoff.studies.campaign.store import (
     KIND,
     REPORT,
     case_folder,
     read_document,
     read_table,
-    write_atomic,
 )
+from rlv_takeoff.studies.progress import Progress
+from rlv_takeoff.views.html import html_table, png_figure
 
 _CSS = """body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;color:#222}
 table{border-collapse:collapse;font-size:0.85em;margin:0.5em 0}td,th{border:1px solid #ccc;
 padding:3px 6px;text-align:right}th{background:#f0f0f0}td:first-child{text-align:left}
 img{max-width:100%}.note{color:#555;font-size:0.9em}"""
 _SCATTER_KEYS, _SCATTER_METRICS = 8, 6
-
-
-def _fmt(value: Any) -> str:
-    if value is None or (isinstance(value, float) and not np.isfinite(value)):
-        return "–"
-    if isinstance(value, bool | np.bool_):
-        return "yes" if value else "no"
-    if isinstance(value, float | np.floating):
-        return f"{value:.4g}"
-    return html.escape(str(value))
-
-
-def _table(header: list[str], rows: list[list[Any]]) -> str:
-    head = "".join(f"<th>{html.escape(h)}</th>" for h in header)
-    body = "".join("<tr>" + "".join(f"<td>{_fmt(v)}</td>" for v in row) + "</tr>" for row in rows)
-    return f"<table><tr>{head}</tr>{body}</table>"
-
-
-def _png(fig: Figure, alt: str) -> str:
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=90)
-    data = base64.b64encode(buffer.getvalue()).decode()
-    return f"<img alt='{html.escape(alt)}' src='data:image/png;base64,{data}'>"
 
 
 def _measured(table: pd.DataFrame) -> list[tuple[str, str]]:
@@ -77,11 +53,37 @@ def report_section(out: Path | str) -> str:
     if table.empty:
         return "\n".join([*parts, "<p>No case has finished yet.</p>"])
     parts += [_success(table), _metrics(table)]
-    parts += [_png(_distributions(table), "distributions"), _sensitivity(campaign, table)]
+    parts += [png_figure(_distributions(table), "distributions"), _sensitivity(campaign, table)]
     if campaign.spec.grid:
         parts.append(_grid(campaign, table))
     parts += [_kept(out, table), _assumptions()]
     return "\n".join(p for p in parts if p)
+
+
+def run_campaign(
+    spec: Campaign | CampaignSpec | str | Path,
+    out: Path | str | None = None,
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    resume: bool = False,
+    chunk_size: int | None = None,
+    progress: Progress | None = None,
+) -> pd.DataFrame:
+    """Run a campaign (a built-in spec name, a TOML file or a spec) into the campaign folder
+    ``out`` (a temporary one if None), write its report.html, and return its table, one row
+    per case: ``studies.campaign.runner.run_campaign`` (its options, errors and ``progress``)
+    with this report as its last step."""
+    return runner.run_campaign(
+        spec,
+        out,
+        workers=workers,
+        scheduler=scheduler,
+        resume=resume,
+        chunk_size=chunk_size,
+        progress=progress,
+        report=write_report,
+    )
 
 
 def write_report(out: Path | str) -> Path:
@@ -113,7 +115,7 @@ def _setup(campaign: Campaign, table: pd.DataFrame) -> str:
         f"<p>{len(table)} of {campaign.n_cases} cases finished; base scenario "
         f"<code>{html.escape(spec.base)}</code>; sampling <code>{spec.sampling}</code>, "
         f"seed {spec.seed}; time limit {spec.time_limit_s:g} s per case.</p>"
-        + _table(["varied key", "how"], rows)
+        + html_table(["varied key", "how"], rows)
     )
 
 
@@ -134,11 +136,11 @@ def _success(table: pd.DataFrame) -> str:
         f"({', '.join(NOT_SIMULATED)}) count as failures.</p>"
     )
     if len(reasons):
-        text += _table(
+        text += html_table(
             ["failure reason", "cases", "share"],
             [[r, int(c), c / flags.size] for r, c in reasons.items()],
         )
-    return text + _png(_convergence(flags), "convergence of the success estimate")
+    return text + png_figure(_convergence(flags), "convergence of the success estimate")
 
 
 def _convergence(flags: np.ndarray) -> Figure:
@@ -193,7 +195,7 @@ def _metrics(table: pd.DataFrame) -> str:
         "run that never lifted off has no lift-off distance): conditional on that. The "
         "95/95 bounds are distribution-free (Wilks): the m-th smallest and m-th largest "
         "value each bound 95 % of the population with 95 % confidence; none below 59 "
-        "values.</p>" + _table(header, rows)
+        "values.</p>" + html_table(header, rows)
     )
 
 
@@ -255,16 +257,16 @@ def _sensitivity(campaign: Campaign, table: pd.DataFrame) -> str:
         "<h3>Sensitivity</h3><p class='note'>Spearman rank correlation of each dispersed "
         "key with success (1/0) and each metric, over the cases that measured it; keys "
         "ranked by their largest |rho|.</p>"
-        + _table(["key", *rho.columns], [[k, *rho.loc[k].tolist()] for k in ranked])
+        + html_table(["key", *rho.columns], [[k, *rho.loc[k].tolist()] for k in ranked])
     )
     if campaign.spec.sampling == "saltelli":
         for name, s in stats.sobol_indices(table, keys, metrics, campaign.spec.seed).items():
             text += (
                 f"<p>Sobol indices of <code>{html.escape(name)}</code> (SALib, first "
                 "order S1 and total ST, 95 % bootstrap half-widths):</p>"
-                + _table(["key", *s.columns], [[k, *s.loc[k].tolist()] for k in s.index])
+                + html_table(["key", *s.columns], [[k, *s.loc[k].tolist()] for k in s.index])
             )
-    return text + _png(
+    return text + png_figure(
         _scatter(table, keys[:_SCATTER_KEYS], metrics[:_SCATTER_METRICS]),
         "dispersed keys against the key metrics",
     )
@@ -316,8 +318,8 @@ def _grid(campaign: Campaign, table: pd.DataFrame) -> str:
     ]
     return (
         "<h3>Grid</h3>"
-        + _png(_success_maps(points, keys), "success map")
-        + _table([*keys, "success fraction", "cases"], rows)
+        + png_figure(_success_maps(points, keys), "success map")
+        + html_table([*keys, "success fraction", "cases"], rows)
     )
 
 

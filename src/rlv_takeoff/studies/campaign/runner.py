@@ -1,5 +1,6 @@
 """Running a campaign into its folder, chunk by chunk (resumable), then flying the kept cases
-again with their time series and writing the report; and re-running one case exactly."""
+again with their time series (the report, a view, is written by the caller's ``report``); and
+re-running one case exactly."""
 
 from __future__ import annotations
 
@@ -20,7 +21,7 @@ from rlv_takeoff.config import ConfigError
 from rlv_takeoff.core._jit import core_digest
 from rlv_takeoff.files.results import write_results
 from rlv_takeoff.simulation.flight import Result, simulate
-from rlv_takeoff.studies.campaign import store
+from rlv_takeoff.studies.campaign import CASES, store
 from rlv_takeoff.studies.campaign.effect import check_effect
 from rlv_takeoff.studies.campaign.execute import (
     NOT_SIMULATED,
@@ -46,11 +47,9 @@ from rlv_takeoff.studies.campaign.spec import (
     spread,
     stored_campaign,
 )
-from rlv_takeoff.views.campaign import write_report
+from rlv_takeoff.studies.progress import Progress, Tick, quiet
 
 MAX_CHUNK = 100
-Progress = Callable[[int, int, int], None]  # (cases done, cases in all, failed so far)
-Steps = Callable[[str, int, int], None]  # (the step after the cases, done, in all)
 
 
 def job_of(campaign: Campaign) -> Job:
@@ -106,15 +105,17 @@ def run_campaign(
     resume: bool = False,
     chunk_size: int | None = None,
     progress: Progress | None = None,
-    steps: Steps | None = None,
+    report: Callable[[Path], object] | None = None,
 ) -> pd.DataFrame:
     """Run a campaign (a built-in spec name, a TOML file or a spec) into the campaign folder
     ``out`` (a temporary one if None) and return its table, one row per case. ``workers``:
     processes of this machine (default: every core), or of the local dask cluster when
     ``scheduler`` is "local"; ``scheduler``: a dask.distributed address. With ``resume`` the
     finished chunks of ``out`` are kept and the rest is run (a campaign whose draws do not
-    depend on its size may grow by more runs). ``progress`` hears of the cases, ``steps`` of
-    the work after them (the kept cases, the report). Everything is checked before anything
+    depend on its size may grow by more runs). ``report`` writes the folder's report at the
+    end (the views give it: ``views.campaign.run_campaign``, the public one; none here).
+    ``progress`` hears of the cases (``Tick("cases", done, total, failed)``), then of the
+    steps after them ("kept cases", "report"). Everything is checked before anything
     is written, and a start that fails leaves nothing. Raises ``ConfigError`` or
     ``OutputPathError`` for a user mistake, ``CampaignError`` if chunks were lost."""
     campaign = _campaign(spec)
@@ -142,16 +143,13 @@ def run_campaign(
                 f"{lost} chunk(s) lost to dask workers that died; run again with "
                 "--resume to finish them"
             )
-        tell = steps or _quiet
+        tell = progress or quiet
         keep_series(campaign, out, tell)
-        tell("report", 0, 1)
-        write_report(out)
-        tell("report", 1, 1)
+        if report is not None:
+            tell(Tick("report", 0, 1))
+            report(out)
+            tell(Tick("report", 1, 1))
         return store.read_table(out)
-
-
-def _quiet(step: str, done: int, total: int) -> None:
-    """Steps told to no one."""
 
 
 def _fly(
@@ -195,7 +193,7 @@ class _Counter:
 
     def show(self) -> None:
         if self.progress is not None:
-            self.progress(self.done, self.total, self.failed)
+            self.progress(Tick(CASES, self.done, self.total, self.failed))
 
 
 def _failed(out: Path) -> tuple[int, int]:
@@ -254,9 +252,9 @@ def kept_cases(campaign: Campaign, table: pd.DataFrame) -> list[int]:
     return sorted(int(c) for c in chosen)
 
 
-def keep_series(campaign: Campaign, out: Path, steps: Steps = _quiet) -> list[Path]:
+def keep_series(campaign: Campaign, out: Path, progress: Progress = quiet) -> list[Path]:
     """Fly the kept cases again into OUT/cases/case-N/ (results folders, Parquet only),
-    telling ``steps`` of each; a case already there is left as it is, and one that is kept no
+    telling ``progress`` of each; a case already there is left as it is, and one that is kept no
     more (the campaign grew) is removed, so that the folder is that of a fresh campaign."""
     keep = campaign.spec.keep
     if not (keep.failures or keep.first or keep.worst):
@@ -269,8 +267,8 @@ def keep_series(campaign: Campaign, out: Path, steps: Steps = _quiet) -> list[Pa
         if stale not in folders:
             shutil.rmtree(stale)
     missing = [case for case in cases if not store.case_folder(out, case).exists()]
-    steps("kept cases", 0, len(missing))
+    progress(Tick("kept cases", 0, len(missing)))
     for n, (case, result) in enumerate(rerun_cases(out, missing) if missing else (), 1):
         write_results(result, store.case_folder(out, case), csv=False)
-        steps("kept cases", n, len(missing))
+        progress(Tick("kept cases", n, len(missing)))
     return [store.case_folder(out, case) for case in cases]

@@ -26,9 +26,16 @@ import tomli_w
 
 from rlv_takeoff import __version__
 from rlv_takeoff.core._jit import core_digest
-from rlv_takeoff.files.results import MANIFEST, TOOL, OutputPathError, check_output, unwritable
-from rlv_takeoff.simulation.flight import nominal_metrics
-from rlv_takeoff.simulation.metrics import METRICS, TRACKING
+from rlv_takeoff.files.results import (
+    MANIFEST,
+    TOOL,
+    OutputPathError,
+    check_output,
+    read_manifest,
+    unwritable,
+    write_atomic,
+)
+from rlv_takeoff.simulation.metrics import SCHEMA
 
 KIND = "campaign"
 SPEC_FILE = "campaign.toml"
@@ -36,10 +43,10 @@ RUNS = "runs"
 CASES = "cases"
 REPORT = "report.html"
 LIBRARIES = ("numpy", "numba", "scipy", "pandas", "pyarrow", "pydantic")
-METRIC_COLUMNS = (*METRICS, *TRACKING, *nominal_metrics(None))
-TEXT_METRICS = ("outcome", "failure_reason", "status", "decision")
-FLAG_METRICS = ("takeoff", "success", "lifted_off", "tail_strike", "tlc_stability_ok")
-COUNT_METRICS = ("recontacts",)
+METRIC_COLUMNS = tuple(SCHEMA)  # every metric a run may carry, as declared
+TEXT_METRICS = tuple(name for name, m in SCHEMA.items() if m.type == "str")
+# a metric's column type by its declared type
+_ARROW = {"float": pa.float64(), "int": pa.int64(), "bool": pa.bool_(), "str": pa.string()}
 _SHARD = re.compile(r"part-(\d+)-(\d+)\.parquet")
 
 
@@ -58,19 +65,7 @@ def manifest() -> dict[str, Any]:
 
 def schema(inputs: dict[str, pa.DataType]) -> pa.Schema:
     """The table's columns: case, seed, the varied keys, every metric, wall_s."""
-    metrics = [
-        (
-            m,
-            pa.string()
-            if m in TEXT_METRICS
-            else pa.bool_()
-            if m in FLAG_METRICS
-            else pa.int64()
-            if m in COUNT_METRICS
-            else pa.float64(),
-        )
-        for m in METRIC_COLUMNS
-    ]
+    metrics = [(name, _ARROW[m.type]) for name, m in SCHEMA.items()]
     return pa.schema(
         [
             ("case", pa.int64()),
@@ -80,14 +75,6 @@ def schema(inputs: dict[str, pa.DataType]) -> pa.Schema:
             ("wall_s", pa.float64()),
         ]
     )
-
-
-def _manifest_of(folder: Path) -> dict[str, Any] | None:
-    try:
-        data = json.loads((folder / MANIFEST).read_text())
-    except (OSError, ValueError):
-        return None
-    return data if isinstance(data, dict) and data.get("tool") == TOOL else None
 
 
 def check(out: Path, document: dict[str, Any], *, resume: bool, grows: bool = False) -> bool:
@@ -157,18 +144,6 @@ def _plain(document: dict[str, Any]) -> dict[str, Any]:
     return tomllib.loads(tomli_w.dumps(document))
 
 
-def write_atomic(path: Path, text: str) -> None:
-    """``text`` into ``path`` whole or not at all: written beside it, then swapped in; an
-    ``OSError`` leaves nothing of the attempt."""
-    tmp = path.with_name(f".{path.name}.{os.getpid()}")
-    try:
-        tmp.write_text(text, encoding="utf-8")
-        os.replace(tmp, path)
-    except OSError:
-        tmp.unlink(missing_ok=True)
-        raise
-
-
 def _differences(a: Any, b: Any, key: str = "") -> list[tuple[str, Any, Any]]:
     """The dotted keys at which the tables ``a`` and ``b`` differ, with the two values
     (None where a key is missing), in key order."""
@@ -184,7 +159,7 @@ def _differences(a: Any, b: Any, key: str = "") -> list[tuple[str, Any, Any]]:
 def _check_resumable(
     out: Path, document: dict[str, Any], held: list[str], resume: bool, grows: bool
 ) -> None:
-    found = _manifest_of(out)
+    found = read_manifest(out)
     if found is None or found.get("kind") != KIND:
         what = (
             f"a {found.get('kind')} folder of rlv-takeoff"
@@ -237,7 +212,7 @@ def _short(value: Any) -> str:
 def read_document(out: Path | str) -> dict[str, Any]:
     """campaign.toml of a campaign folder."""
     out = Path(out)
-    if _manifest_of(out) is None or not (out / SPEC_FILE).is_file():
+    if read_manifest(out) is None or not (out / SPEC_FILE).is_file():
         raise OutputPathError(f"{out}: not a campaign folder of rlv-takeoff")
     return tomllib.loads((out / SPEC_FILE).read_text())
 
