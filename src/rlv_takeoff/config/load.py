@@ -69,15 +69,42 @@ def load_vehicle(
     return Vehicle.checked(merge_tables(data, tables), origin, prefix=("vehicle",))
 
 
-def builtin_names() -> list[str]:
-    """Names of the built-in scenarios (files in the package's ``scenarios`` folder)."""
-    folder = resources.files("rlv_takeoff.scenarios")
+SCENARIOS_PACKAGE = "rlv_takeoff.scenarios"
+
+
+def builtins(package: str) -> list[str]:
+    """Names of the built-in TOML files of ``package`` (its ``NAME.toml`` data files)."""
+    folder = resources.files(package)
     return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
 
 
-def builtin_text(name: str) -> str:
-    """The TOML text of the built-in scenario ``name``."""
-    return resources.files("rlv_takeoff.scenarios").joinpath(f"{name}.toml").read_text()
+def builtin_or_file(source: str, package: str, what: str) -> tuple[str, str, Path | None]:
+    """The TOML text of ``source``, a built-in name of ``package`` or a TOML file, where it
+    comes from (for messages) and the file's folder (None for a built-in); ``what`` (a
+    "scenario", a "campaign") names it in the ``ConfigError`` of a missing file or an unknown
+    name, which offers the close built-in names."""
+    names = builtins(package)
+    if source in names:
+        text = resources.files(package).joinpath(f"{source}.toml").read_text()
+        return text, f"built-in {what} '{source}'", None
+    path = Path(source)
+    if path.suffix == ".toml" and path.stem in names and not path.exists():
+        raise ConfigError(
+            f"{path}: no such file; for the built-in {what}, give its name: {path.stem}"
+        )
+    if path.suffix == ".toml" or path.exists():
+        return _read_file(path, what), str(path), path.parent
+    close = difflib.get_close_matches(source, names, n=3)
+    hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
+    raise ConfigError(
+        f"unknown {what} '{source}': not a built-in {what} (rlv-takeoff list) "
+        f"nor a .toml file{hint}"
+    )
+
+
+def builtin_names() -> list[str]:
+    """Names of the built-in scenarios (files in the package's ``scenarios`` folder)."""
+    return builtins(SCENARIOS_PACKAGE)
 
 
 def load_scenario(
@@ -159,7 +186,7 @@ def _scenario_data(source: str, chain: tuple[str, ...]) -> tuple[dict[str, Any],
     come from: a file's ``base`` (a built-in name or a scenario file, relative to the file's
     folder) first, the file's own tables laid over it key by key; a based file without a
     ``name`` is named after itself. ``chain``: the files on the way here (a loop is refused)."""
-    text, origin, base_dir = _scenario_source(source)
+    text, origin, base_dir = builtin_or_file(source, SCENARIOS_PACKAGE, "scenario")
     data = _vehicle_base(_read_toml(text, origin), base_dir)
     base = data.pop("base", None)
     if base is None:
@@ -180,22 +207,3 @@ def _scenario_data(source: str, chain: tuple[str, ...]) -> tuple[dict[str, Any],
     Scenario.checked(under, where)  # a mistake in the base names the base's file
     own = {"name": Path(source).stem, "description": ""} if base_dir is not None else {}
     return merge_tables(merge_tables(under, own), data), origin
-
-
-def _scenario_source(source: str) -> tuple[str, str, Path | None]:
-    names = builtin_names()
-    if source in names:
-        return builtin_text(source), f"built-in scenario '{source}'", None
-    path = Path(source)
-    if path.suffix == ".toml" and path.stem in names and not path.exists():
-        raise ConfigError(
-            f"{path}: no such file; for the built-in scenario, give its name: {path.stem}"
-        )
-    if path.suffix == ".toml" or path.exists():
-        return _read_file(path, "scenario"), str(path), path.parent
-    close = difflib.get_close_matches(source, names, n=3)
-    hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
-    raise ConfigError(
-        f"unknown scenario '{source}': not a built-in name "
-        f"(rlv-takeoff list) nor a .toml file{hint}"
-    )

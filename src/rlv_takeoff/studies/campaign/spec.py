@@ -11,7 +11,6 @@ import math
 import tomllib
 from dataclasses import dataclass, replace
 from functools import cached_property
-from importlib import resources
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -31,6 +30,7 @@ from scipy import stats
 from rlv_takeoff.config import ConfigError, Scenario, load_scenario, override, validate_scenario
 from rlv_takeoff.config.errors import describe
 from rlv_takeoff.config.keys import nest
+from rlv_takeoff.config.load import builtin_or_file, builtins
 from rlv_takeoff.studies.campaign.execute import job_scenario
 from rlv_takeoff.studies.campaign.store import (
     METRIC_COLUMNS,
@@ -355,14 +355,13 @@ class Campaign:
 
 def builtin_specs() -> list[str]:
     """Names of the built-in campaign specs."""
-    folder = resources.files(SPECS_PACKAGE)
-    return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
+    return builtins(SPECS_PACKAGE)
 
 
 def load_spec(source: str | Path) -> Campaign:
     """A campaign from a built-in spec name or a TOML file, validated and resolved; a relative
     ``base`` file is taken from the spec's folder."""
-    text, origin, folder = _source(str(source))
+    text, origin, folder = builtin_or_file(str(source), SPECS_PACKAGE, "campaign")
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -448,24 +447,3 @@ def _readable(errors: list[Any]) -> list[dict[str, Any]]:
         )
         out.append({**err, "loc": loc})
     return out
-
-
-def _source(source: str) -> tuple[str, str, Path | None]:
-    names = builtin_specs()
-    if source in names:
-        text = resources.files(SPECS_PACKAGE).joinpath(f"{source}.toml").read_text()
-        return text, f"built-in campaign '{source}'", None
-    path = Path(source)
-    if path.suffix == ".toml" or path.exists():
-        try:
-            return path.read_text(encoding="utf-8"), str(path), path.parent
-        except FileNotFoundError:
-            raise ConfigError(f"{path}: no such file") from None
-        except (OSError, UnicodeDecodeError) as exc:
-            raise ConfigError(f"{path}: cannot read: {exc}") from None
-    close = difflib.get_close_matches(source, names, n=3)
-    hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
-    raise ConfigError(
-        f"unknown campaign '{source}': not a built-in spec (rlv-takeoff list) "
-        f"nor a .toml file{hint}"
-    )
