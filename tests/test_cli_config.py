@@ -349,7 +349,7 @@ def _help(command: str, option: str) -> str:
     import typer
 
     group = typer.main.get_command(app)
-    (param,) = [p for p in group.commands[command].params if p.name == option]
+    (param,) = [p for p in group.get_command(None, command).params if p.name == option]
     return param.help
 
 
@@ -361,7 +361,7 @@ def test_the_help_of_force_names_the_other_commands_of_each(command):
     others = {"run", "reproduce", "envelope", "field-length", "baselines", "analyse"} - {command}
     listed = text[text.index("(") + 1 : text.index(")")]
     assert {name.strip(" `") for name in listed.split(",")} == others, text
-    assert "`run` or `reproduce` folder of an older version" in text
+    assert "anything this tool did not write is never replaced" in text
 
 
 def test_the_help_of_bench_cold_gives_the_time_of_the_announced_compilation():
@@ -372,12 +372,11 @@ def test_the_help_of_bench_cold_gives_the_time_of_the_announced_compilation():
 
 @pytest.mark.parametrize("X_stop_m", [None, 2950.0])
 def test_the_table_of_run_shows_the_metrics_measured(X_stop_m, tmp_path, monkeypatch):
-    import rlv_takeoff.cli.main as cli
     from fake_run import fake_result
 
     result = fake_result(outcome="stopped")
     result.metrics.update(t_liftoff_s=None, X_stop_m=X_stop_m, t_H_safe_s=None)
-    monkeypatch.setattr(cli, "simulate", lambda *a: result)
+    monkeypatch.setattr("rlv_takeoff.simulation.flight.simulate", lambda *a: result)
     done = runner.invoke(app, ["run", "nominal", "--out", str(tmp_path / "r")])
     assert done.exit_code == 0, done.output
     assert "t_liftoff_s" in done.stdout and "–" in done.stdout  # the lift-off's, always

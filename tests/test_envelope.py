@@ -148,7 +148,10 @@ def test_bad_rows_and_points_are_refused():
     ],
 )
 def test_the_command_refuses_a_mistake_with_one_line(tmp_path, monkeypatch, args, message):
-    monkeypatch.setattr(cli, "sweep", lambda *a, **k: pytest.fail("swept after a mistake"))
+    def never(*args, **kwargs):
+        pytest.fail("swept after a mistake")
+
+    monkeypatch.setattr("rlv_takeoff.studies.envelope.sweep", never)
     result = runner.invoke(cli.app, ["envelope", "--out", str(tmp_path / "e"), *args])
     lines = result.stderr.strip().splitlines()
     assert result.exit_code == 2 and len(lines) == 1 and lines[0].startswith(message), lines

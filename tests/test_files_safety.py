@@ -23,6 +23,8 @@ from rlv_takeoff.files.results import MANIFEST, OWNER, OutputPathError, check_ou
 
 runner = CliRunner()
 
+SIMULATE = "rlv_takeoff.simulation.flight.simulate"  # what the commands fly
+
 
 def snapshot(folder: Path) -> dict[str, bytes]:
     """Every file under ``folder`` by relative path, with its bytes."""
@@ -45,7 +47,7 @@ def no_simulation(monkeypatch):
     def refuse(*args, **kwargs):
         raise AssertionError("simulated before checking the output path")
 
-    monkeypatch.setattr(cli, "simulate", refuse)
+    monkeypatch.setattr(SIMULATE, refuse)
     monkeypatch.setattr(paper, "simulate", refuse)  # the scenarios of reproduce
 
 
@@ -240,7 +242,7 @@ def test_write_results_replaces_only_what_it_may(tmp_path):
 
 
 def test_a_folder_without_manifest_is_never_replaced_from_the_command_line(tmp_path, monkeypatch):
-    monkeypatch.setattr(cli, "simulate", lambda *a: fake_result(outcome="success"))
+    monkeypatch.setattr(SIMULATE, lambda *a: fake_result(outcome="success"))
     old = old_results(tmp_path / "old")
     for force in ((), ("--force",)):
         line = one_error_line(runner.invoke(cli.app, ["run", "nominal", "--out", str(old), *force]))
@@ -287,7 +289,7 @@ def test_a_run_without_rows_is_written_and_read_back(tmp_path):
 
 
 def test_a_failed_outcome_exits_1_with_one_line(tmp_path, monkeypatch):
-    monkeypatch.setattr(cli, "simulate", lambda *a: fake_result(outcome="failure"))
+    monkeypatch.setattr(SIMULATE, lambda *a: fake_result(outcome="failure"))
     out = tmp_path / "r"
     result = runner.invoke(cli.app, ["run", "nominal", "--out", str(out)])
     assert result.exit_code == 1, result.output
@@ -299,7 +301,7 @@ def test_a_failed_outcome_exits_1_with_one_line(tmp_path, monkeypatch):
 
 
 def test_a_completed_run_that_is_no_takeoff_exits_0(tmp_path, monkeypatch):
-    monkeypatch.setattr(cli, "simulate", lambda *a: fake_result(outcome="completed"))
+    monkeypatch.setattr(SIMULATE, lambda *a: fake_result(outcome="completed"))
     result = runner.invoke(cli.app, ["run", "nominal", "--out", str(tmp_path / "r")])
     assert result.exit_code == 0, result.output
     assert "nominal: completed" in result.stdout and "error" not in result.stderr
@@ -330,10 +332,10 @@ def test_ctrl_c_in_run_leaves_the_old_folder(tmp_path, monkeypatch):
     def interrupt(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(cli, "simulate", lambda *a: fake_result(rows=5))
+    monkeypatch.setattr(SIMULATE, lambda *a: fake_result(rows=5))
     monkeypatch.setattr(pd.DataFrame, "to_parquet", interrupt)  # half-way through writing
     assert_unchanged(out, before, runner.invoke(cli.app, ["run", "nominal", "--out", str(out)]))
-    monkeypatch.setattr(cli, "simulate", interrupt)  # while simulating
+    monkeypatch.setattr(SIMULATE, interrupt)  # while simulating
     assert_unchanged(out, before, runner.invoke(cli.app, ["run", "nominal", "--out", str(out)]))
 
 
@@ -360,8 +362,9 @@ def interrupt(*args, **kwargs):
 def test_ctrl_c_after_the_results_were_written_says_so(tmp_path, monkeypatch):
     out = tmp_path / "r"
     own_folder(out, "run")
-    monkeypatch.setattr(cli, "simulate", lambda *a: fake_result(outcome="success"))
-    monkeypatch.setattr(cli, "format_value", interrupt)  # while printing the table
+    monkeypatch.setattr(SIMULATE, lambda *a: fake_result(outcome="success"))
+    # while printing the table
+    monkeypatch.setattr("rlv_takeoff.views.report.format_value", interrupt)
     result = runner.invoke(cli.app, ["run", "nominal", "--out", str(out)])
     assert result.exit_code == 130, result.output
     assert result.stderr.strip().splitlines() == [
@@ -374,8 +377,8 @@ def test_ctrl_c_after_the_results_were_written_says_so(tmp_path, monkeypatch):
             (stage / "report.html").write_text("the report")
         return {}
 
-    monkeypatch.setattr(cli, "reproduce_paper", fake_reproduce)
-    monkeypatch.setattr(cli, "_summary", interrupt)  # while printing the summary
+    monkeypatch.setattr("rlv_takeoff.cli.reproduce.reproduce_paper", fake_reproduce)
+    monkeypatch.setattr("rlv_takeoff.cli.run.summary", interrupt)  # while printing the summary
     result = runner.invoke(cli.app, ["reproduce", "--out", str(tmp_path / "results")])
     assert result.exit_code == 130, result.output
     assert result.stderr.strip().splitlines()[-1] == (
@@ -384,7 +387,7 @@ def test_ctrl_c_after_the_results_were_written_says_so(tmp_path, monkeypatch):
 
 
 def test_ctrl_c_in_any_command_is_one_line(monkeypatch):
-    monkeypatch.setattr(cli, "builtin_names", interrupt)
+    monkeypatch.setattr("rlv_takeoff.cli.show.builtin_names", interrupt)
     result = runner.invoke(cli.app, ["list"])
     assert result.exit_code == 130 and result.stderr == "interrupted\n", result.output
 
@@ -398,8 +401,8 @@ def fake_bench(monkeypatch):
         calls.append(args)
         return {"nominal_wall_s_median": 0.015}
 
-    monkeypatch.setattr(cli, "run_benchmark", measure)
-    monkeypatch.setattr(cli, "benchmark_table", lambda r: "the table")
+    monkeypatch.setattr("rlv_takeoff.studies.benchmark.run_benchmark", measure)
+    monkeypatch.setattr("rlv_takeoff.studies.benchmark.table_rows", lambda r: [("the table", "")])
     return calls
 
 

@@ -137,11 +137,11 @@ def test_ctrl_c_in_every_command_that_flies_is_one_line_and_exit_130(
 def test_ctrl_c_in_a_short_compiled_call_of_a_command_is_one_line(tmp_path, monkeypatch):
     """The shell calls compiled kernels outside the loop too (the design's and the
     linearisation's derivatives): the commands translate those as well."""
-    monkeypatch.setattr(cli, "simulate", fly_interrupted)
+    monkeypatch.setattr("rlv_takeoff.simulation.flight.simulate", fly_interrupted)
     out = tmp_path / "out"
     for args in (["run", "nominal", "--out", str(out)], ["list"]):
         if args[0] == "list":
-            monkeypatch.setattr(cli, "builtin_names", fly_interrupted)
+            monkeypatch.setattr("rlv_takeoff.cli.show.builtin_names", fly_interrupted)
         result = CliRunner().invoke(cli.app, args)
         assert result.exit_code == 130, result.output
         assert len(result.stderr.strip().splitlines()) == 1, result.output

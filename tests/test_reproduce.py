@@ -10,7 +10,6 @@ import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
-import rlv_takeoff.cli.main as cli
 from rlv_takeoff.cli.main import app
 from rlv_takeoff.cli.reproduce import ENVELOPE_POINTS, load_folder
 from rlv_takeoff.files.results import check_output, load_results
@@ -162,7 +161,7 @@ def test_plot_redraws_without_simulating(reproduced, tmp_path, monkeypatch):
     def no_simulation(*args, **kwargs):
         raise AssertionError("plot must not simulate")
 
-    monkeypatch.setattr(cli, "simulate", no_simulation)
+    monkeypatch.setattr("rlv_takeoff.simulation.flight.simulate", no_simulation)
     monkeypatch.setattr("rlv_takeoff.cli.reproduce.simulate", no_simulation)
     result = runner.invoke(app, ["plot", str(copy)])
     assert result.exit_code == 0, result.output

@@ -23,6 +23,7 @@ from rich.progress import (
 )
 from rich.text import Text
 
+from rlv_takeoff.cli.common import err, fail, group
 from rlv_takeoff.config import ConfigError
 from rlv_takeoff.files.results import OutputPathError, check_output, write_results
 from rlv_takeoff.studies.campaign import CASES
@@ -33,14 +34,10 @@ campaign_app = typer.Typer(
     rich_markup_mode=None,
     help="Monte Carlo campaigns of dispersed takeoffs (docs/campaigns.md).",
 )
-err = Console(stderr=True, highlight=False, markup=False, soft_wrap=True)
+commands = group()
+commands.add_typer(campaign_app, name="campaign")
 out = Console(highlight=False, markup=False, soft_wrap=True)  # paths whole, never broken
 OutArg = Annotated[Path, typer.Argument(help="A campaign folder written by `campaign run`.")]
-
-
-def _fail(message: str, code: int = 2) -> None:
-    err.print(f"error: {message}")
-    raise typer.Exit(code)
 
 
 class _Rate(ProgressColumn):
@@ -177,9 +174,9 @@ def run(
         finally:
             bar.stop()
     except (ConfigError, OutputPathError) as exc:
-        _fail(str(exc))
+        fail(str(exc))
     except CampaignError as exc:
-        _fail(str(exc), 1)
+        fail(str(exc), 1)
     except KeyboardInterrupt:
         held = (out_dir / store.RUNS).is_dir() and store.finished(out_dir)
         err.print(
@@ -206,7 +203,7 @@ def report(out_dir: OutArg) -> None:
     try:
         path = write_report(out_dir)
     except OutputPathError as exc:
-        _fail(str(exc))
+        fail(str(exc))
     out.print(f"report: {path}")
 
 
@@ -233,8 +230,8 @@ def rerun(
         result = rerun_case(out_dir, case)
         write_results(result, target, force=force, csv=False)
     except (ConfigError, OutputPathError) as exc:
-        _fail(str(exc))
+        fail(str(exc))
     m = result.metrics
     out.print(f"case {case}: {m.get('outcome')}; results in {target}")
     if m.get("outcome") == "failure":  # as `run`: a stopped rejected takeoff is safe
-        _fail(f"takeoff failed: {m.get('failure_reason')} (results in {target})", 1)
+        fail(f"takeoff failed: {m.get('failure_reason')} (results in {target})", 1)

@@ -279,3 +279,54 @@ def write_json(results: dict[str, Any], path: Path) -> None:
     """Write the measurements to ``path`` as JSON, marked as written by ``bench``."""
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps({"written_by": WRITTEN_BY, **results}, indent=2) + "\n")
+
+
+TABLE_TITLE = (
+    "rlv-takeoff speed (nominal: brake release to 500 m, TLC + IMPC + lateral MPC, logging on)"
+)
+
+
+def table_rows(r: dict[str, Any]) -> list[tuple[str, str]]:
+    """The rows of the one table of ``bench`` from its measurements ``r`` (``run_benchmark``):
+    (measurement, value) in words, the CMPC cost and JSBSim where they were measured."""
+    ms = 1e3
+    rows = [
+        (
+            "closed-loop run, median [ms]",
+            f"{r['nominal_wall_s_median'] * ms:.2f} "
+            f"(min {r['nominal_wall_s_min'] * ms:.2f}, max {r['nominal_wall_s_max'] * ms:.2f}, "
+            f"{r['nominal_runs']} runs)",
+        ),
+        ("simulated time [s] / steps", f"{r['nominal_sim_time_s']:.1f} / {r['nominal_steps']}"),
+        ("real-time factor", f"{r['nominal_real_time_factor']:.0f}"),
+        ("integration steps per second", f"{r['nominal_steps_per_s']:.3g}"),
+        ("simulate() incl. nominal design [ms]", f"{r['simulate_wall_s_median'] * ms:.1f}"),
+        ("logging at every step vs off", f"+{r['logging_overhead'] * 100:.0f} %"),
+        ("new process to first result, warm cache [s]", f"{r['startup_s']:.2f}"),
+        ("peak memory of that process [MiB]", f"{r['peak_memory_MiB']:.0f}"),
+    ]
+    for case, c in r.get("cmpc", {}).items():
+        rows.append(
+            (
+                f"cmpc / impc, {case}",
+                f"{c['ratio']:.2f}, minima {c['ratio_of_minima']:.2f} "
+                f"({c['cmpc_wall_s_median'] * ms:.1f} / "
+                f"{c['impc_wall_s_median'] * ms:.1f} ms; {c['ticks_solved']} ticks solved, "
+                f"{c['extra_s_per_tick_solved'] * 1e6:.1f} us more each)",
+            )
+        )
+    if "first_compilation_s" in r:
+        rows.append(("first result with an empty cache [s]", f"{r['first_compilation_s']:.1f}"))
+    if r.get("jsbsim"):
+        for name, j in r["jsbsim"].items():
+            rows.append(
+                (
+                    f"JSBSim {name}: real-time factor",
+                    f"{j['real_time_factor']:.0f} ({j['sim_time_s']:.0f} s in "
+                    f"{j['wall_s_median'] * ms:.0f} ms)",
+                )
+            )
+        rows.append(("ours / JSBSim real-time factor", f"{r['ratio_vs_jsbsim']:.1f}"))
+    else:
+        rows.append(("JSBSim", "not installed (pip install -e '.[bench]')"))
+    return rows
