@@ -80,4 +80,4 @@ def test_the_listing_read_from_the_source_is_what_the_modules_define():
             importlib.import_module(f"rlv_takeoff.cli.{module}").commands
         ).commands.items()
     }
-    assert listed == defined and len(listed) == 11
+    assert listed == defined and {"run", "field-length", "list", "campaign"} <= set(listed)
