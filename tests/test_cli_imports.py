@@ -75,7 +75,7 @@ def test_the_listing_read_from_the_source_is_what_the_modules_define():
     listed = {name: (module, text) for name, (module, text) in main.declared().items()}
     defined = {
         name: (module, command.help)
-        for module in main.GROUPS
+        for module in main.groups()
         for name, command in typer.main.get_group(
             importlib.import_module(f"rlv_takeoff.cli.{module}").commands
         ).commands.items()

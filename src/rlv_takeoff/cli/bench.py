@@ -13,6 +13,7 @@ from rlv_takeoff.cli.common import err, fail, group, out
 from rlv_takeoff.core.entry import COMPILE_TIME
 
 commands = group()
+ORDER = 40  # its place in `rlv-takeoff --help`
 
 
 @commands.command()

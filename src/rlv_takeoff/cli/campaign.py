@@ -35,6 +35,7 @@ campaign_app = typer.Typer(
     help="Monte Carlo campaigns of dispersed takeoffs (docs/campaigns.md).",
 )
 commands = group()
+ORDER = 50  # its place in `rlv-takeoff --help`
 commands.add_typer(campaign_app, name="campaign")
 out = Console(highlight=False, markup=False, soft_wrap=True)  # paths whole, never broken
 OutArg = Annotated[Path, typer.Argument(help="A campaign folder written by `campaign run`.")]

@@ -2,10 +2,11 @@
 stderr and exit code 2; a run that fails (tail strike, excursion, divergence) is a result, not
 a crash, and ``run`` exits 1 for it; Ctrl-C is one line and exit code 130.
 
-Each module named in ``GROUPS`` declares its commands on its own ``commands = group()``; a
-command is loaded, with its module, only when it runs or shows its help. ``rlv-takeoff
---help`` reads the names and first lines from the modules' source, so it and ``rlv-takeoff
-list`` import none of the heavy modules (numba's core, pandas, matplotlib, scipy)."""
+Every module of cli/ that makes ``commands = group()`` holds commands (decorated
+``@commands.command()``), listed by ``rlv-takeoff --help`` in the modules' ``ORDER``; a command
+is loaded, with its module, only when it runs or shows its help. ``--help`` reads the names
+and first lines from the modules' source, so it imports none of the heavy modules (numba's
+core, pandas, matplotlib, scipy)."""
 
 from __future__ import annotations
 
@@ -23,23 +24,34 @@ from typer.core import _click as click
 from rlv_takeoff import __version__
 from rlv_takeoff.cli.common import compiled_interrupts, err, fail, out
 
-# the modules of cli/ that hold commands, in the order `rlv-takeoff --help` lists them
-GROUPS = ("run", "studies", "show", "bench", "campaign")
+
+@functools.cache
+def _sources() -> dict[str, ast.Module]:
+    """The modules of cli/ that hold commands, parsed: name -> its syntax tree, in ``ORDER``."""
+    trees = {}
+    for path in sorted(resources.files(__package__).iterdir(), key=lambda p: p.name):
+        if path.name.endswith(".py"):
+            tree = ast.parse(path.read_text())
+            if "commands" in _assigned(tree):
+                trees[path.name[:-3]] = tree
+    order = {name: ast.literal_eval(_assigned(tree)["ORDER"]) for name, tree in trees.items()}
+    return {name: trees[name] for name in sorted(trees, key=order.__getitem__)}
+
+
+def groups() -> list[str]:
+    """The modules of cli/ that hold commands, in their ``ORDER`` (the order of ``--help``)."""
+    return list(_sources())
 
 
 @functools.cache
 def declared() -> dict[str, tuple[str, str]]:
-    """Every command: its name -> (its module, its help), read from the source of ``GROUPS``,
-    in their order: a function under ``@commands.command()`` (its ``name=`` or its own name,
-    dashed) and a sub-app under ``commands.add_typer(app, name=...)`` (the app's ``help=``)."""
+    """Every command: its name -> (its module, its help), read from the source of
+    ``groups()``, in their order: a function under ``@commands.command()`` (its ``name=`` or
+    its own name, dashed) and a sub-app under ``commands.add_typer(app, name=...)`` (the app's
+    ``help=``)."""
     found = {}
-    for module in GROUPS:
-        tree = ast.parse(resources.files(__package__).joinpath(f"{module}.py").read_text())
-        helps = {  # the help of each typer app made at the top of the module
-            ast.unparse(node.targets[0]): _keyword(node.value, "help")
-            for node in tree.body
-            if isinstance(node, ast.Assign) and isinstance(node.value, ast.Call)
-        }
+    for module, tree in _sources().items():
+        made = _assigned(tree)
         for node in tree.body:
             call = _on_commands(node)
             if call is None:
@@ -49,8 +61,19 @@ def declared() -> dict[str, tuple[str, str]]:
                 name = name or node.name.replace("_", "-")
                 found[name] = (module, ast.get_docstring(node) or "")
             elif name is not None:  # commands.add_typer(sub_app, name=...)
-                found[name] = (module, helps[ast.unparse(call.args[0])] or "")
+                made_by = made[ast.unparse(call.args[0])]
+                assert isinstance(made_by, ast.Call)
+                found[name] = (module, _keyword(made_by, "help") or "")
     return found
+
+
+def _assigned(tree: ast.Module) -> dict[str, ast.expr]:
+    """What the top of a module assigns: name -> its expression."""
+    return {
+        node.targets[0].id: node.value
+        for node in tree.body
+        if isinstance(node, ast.Assign) and isinstance(node.targets[0], ast.Name)
+    }
 
 
 def _keyword(call: ast.Call, name: str) -> str | None:
@@ -81,7 +104,7 @@ def _loaded(module: str) -> TyperGroup:
 
 
 class _Root(TyperGroup):
-    """The command group: it lists the commands of ``GROUPS`` and loads one when it is called.
+    """The command group: it lists the commands of ``groups()`` and loads one when it is called.
     A mistake in the options or arguments of any command (campaign's too, as they are parsed
     within this group's invocation) is one line and exit 2 like every other mistake (click
     would print three), and a Ctrl-C that escapes a command, or comes while the options are

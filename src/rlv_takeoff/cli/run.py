@@ -28,6 +28,7 @@ if TYPE_CHECKING:
     from rlv_takeoff.files.results import RunResults
 
 commands = group()
+ORDER = 10  # its place in `rlv-takeoff --help`
 
 # the metrics in the table of `run`: the lift-off's always ("–" if it did not happen), the
 # others where they were measured (the stop's after a rejected takeoff, say)

@@ -15,6 +15,7 @@ from rlv_takeoff.cli.common import ScenarioArg, SetOption, fail, group, load, ou
 from rlv_takeoff.config import builtin_names, load_scenario, override
 
 commands = group()
+ORDER = 30  # its place in `rlv-takeoff --help`
 
 
 @commands.command(name="list")

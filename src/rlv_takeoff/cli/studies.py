@@ -27,6 +27,7 @@ from rlv_takeoff.studies.envelope import DEFAULT_POINTS
 from rlv_takeoff.studies.field_length import DEFAULT_POINTS as FIELD_POINTS
 
 commands = group()
+ORDER = 20  # its place in `rlv-takeoff --help`
 
 
 @commands.command()
