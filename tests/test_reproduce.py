@@ -162,7 +162,7 @@ def test_plot_redraws_without_simulating(reproduced, tmp_path, monkeypatch):
         raise AssertionError("plot must not simulate")
 
     monkeypatch.setattr("rlv_takeoff.simulation.flight.simulate", no_simulation)
-    monkeypatch.setattr("rlv_takeoff.cli.reproduce.simulate", no_simulation)
+    monkeypatch.setattr("rlv_takeoff.studies.paper.simulate", no_simulation)  # the scenarios
     result = runner.invoke(app, ["plot", str(copy)])
     assert result.exit_code == 0, result.output
     for number in FIGURES:
