@@ -22,15 +22,15 @@ from rlv_takeoff.config.models import (
 )
 from rlv_takeoff.core import layout as lay
 from rlv_takeoff.core.entry import run_packed
+from rlv_takeoff.core.layout.state import FAILURES
 from rlv_takeoff.core.plant.eom import derivatives
 from rlv_takeoff.design.pack import pack
 from rlv_takeoff.design.trajectory import Nominal
-from rlv_takeoff.simulation.metrics import FAILURES
 
 
 class DesignError(ValueError):
     """The nominal trajectory cannot be designed for this vehicle and program; the message is
-    the reason in the words of ``metrics.FAILURES`` (e.g. "runway overrun")."""
+    the reason in the words of ``layout.state.FAILURES`` (e.g. "runway overrun")."""
 
 
 DESIGN_RUNWAY_M = 100_000.0  # the design never runs out of runway: that is the run's to find

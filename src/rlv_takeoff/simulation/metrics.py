@@ -27,18 +27,10 @@ from rlv_takeoff.core.layout import (
     Reduce,
     Stat,
 )
+from rlv_takeoff.core.layout.state import FAILURES
 
-FAILURES = {
-    "tail_strike": "tail strike",
-    "runway_excursion": "runway excursion",
-    "runway_overrun": "runway overrun",
-    "ground_contact_after_liftoff": "hard ground contact after lift-off",
-    "time_limit": "time limit before the safe altitude",
-    "non_finite_state": "non-finite state",
-    "log_full": "recorder full",
-}
 # statuses that cut a run short: what a run that is not a takeoff can fail by
-ABORTED = ("non_finite_state", "log_full")
+ABORTED = ("non_finite_state", "log_full", "unknown_law")
 DESIGN_FAILED = "nominal_design_failed"
 # the log's decision column: a core/layout.py Decision, by name (none before a failure)
 DECISIONS = {d.value: d.name.lower() for d in Decision if d != Decision.NONE}

@@ -1,13 +1,17 @@
 """The control laws of a run, called every control period by the loop: open-loop schedules,
 the nominal-trajectory program (docs/model.md §6), or the paper's closed loop (TLC guidance every
 guid_period, MPC/IMPC pitch control every control period) or its baseline laws in its place
-(LQR or PID pitch, PID or LQR lateral: ``baseline_laws``)."""
+(LQR or PID pitch, PID or LQR lateral: ``feedback``).
+
+The one dispatch of the laws: every ``Pitch`` and ``Lateral`` member is wired here by name
+(``_pitch_law``, ``_lateral_law``, ``known_laws``); a code that is not ends the run at its
+first row with status ``unknown_law`` (``loop.fly``) rather than fly another law."""
 
 import math
 
 from rlv_takeoff.core._jit import njit
 from rlv_takeoff.core.gnc.allocation import allocate
-from rlv_takeoff.core.gnc.feedback import lateral_feedback, pitch_feedback
+from rlv_takeoff.core.gnc.feedback import lateral_lqr, lateral_pid, pitch_lqr, pitch_pid
 from rlv_takeoff.core.gnc.guidance import (
     anchor_at_liftoff,
     lateral_pid_step,
@@ -69,6 +73,62 @@ def _known_thrust_moment(decision, throttle, t_fail, p):
 
 
 @njit
+def known_laws(p):
+    """Whether the pitch and lateral codes of ``p`` are laws ``_pitch_law`` and
+    ``_lateral_law`` fly: each member by name, as there."""
+    pitch, lateral = int(p[Par.pitch_ctrl]), int(p[Par.lat_ctrl])
+    pitch_known = (
+        pitch == Pitch.MPC
+        or pitch == Pitch.IMPC
+        or pitch == Pitch.CMPC
+        or pitch == Pitch.LQR
+        or pitch == Pitch.PID
+    )
+    return pitch_known and (
+        lateral == Lateral.MPC or lateral == Lateral.PID or lateral == Lateral.LQR
+    )
+
+
+@njit
+def _lateral_law(law, y_cmd, y, y_dot, x, aux, gamma_V_dot, airborne, tab, p, c):
+    """(yaw, roll) accelerations of the lateral law ``law`` (a ``Lateral`` code), every member
+    by name; y, y_dot: the yaw channel's angle and rate (``_lateral``)."""
+    if law == Lateral.MPC:
+        alpha = aux[Aux.alpha]
+        return lateral_mpc(y_cmd, y, y_dot, aux[Aux.gamma_V], gamma_V_dot, alpha, airborne, p)
+    if law == Lateral.PID:
+        return lateral_pid(y_cmd, y, y_dot, x, aux, gamma_V_dot, airborne, tab, p, c)
+    if law == Lateral.LQR:
+        return lateral_lqr(y_cmd, y, y_dot, x, aux, gamma_V_dot, airborne, tab, p, c)
+    return 0.0, 0.0  # not a law: known_laws ends such a run at its first row
+
+
+@njit
+def _pitch_law(law, alpha_cmd, x, aux, phase, M_F0, E, G, u, tab, p, c, tel, tau):
+    """Elevator command [rad] of the pitch law ``law`` (a ``Pitch`` code) at nominal program
+    time ``tau`` (no preview of the late rise), every member by name: the MPC family (28)-(31)
+    and the constrained MPC on the controllers' model (M_F0, E, G), the baseline laws on their
+    gain tables."""
+    airborne = phase == Phase.AIRBORNE
+    if law == Pitch.LQR:
+        return pitch_lqr(alpha_cmd, x, aux, airborne, tab, p, c, tau)
+    if law == Pitch.PID:
+        return pitch_pid(alpha_cmd, x, aux, airborne, tab, p, c, tau)
+    if law != Pitch.MPC and law != Pitch.IMPC and law != Pitch.CMPC:
+        return 0.0  # not a law: known_laws ends such a run at its first row
+    acc = mpc_acceleration(
+        alpha_cmd, aux[Aux.alpha], x[State.omega_z], aux[Aux.theta_dot], tab, p, tau
+    )
+    free = phase != Phase.THREE_WHEEL  # on three wheels the demand must grow: the nose
+    K = 1.0 if law == Pitch.MPC else c[Ctl.K_F]  # IMPC and CMPC: the K_F estimate (30)-(31)
+    if law == Pitch.CMPC:
+        return cmpc_elevator(acc, alpha_cmd, x, aux, M_F0, K * E + G, u, free, tab, p, c, tel, tau)
+    if free:
+        acc = rate_limited(acc, x[State.omega_z], p)
+    return elevator_for(acc, K, M_F0, E, G, p)
+
+
+@njit
 def _lateral(guidance_now, x, aux, decision, p, tab, c, tel, u, airborne):
     """Lateral guidance every guidance period, the lateral law (MPC, PID or LQR) and the
     allocation every control tick; ``decision`` is ``Disc.decision`` (a failed engine's moment
@@ -90,14 +150,9 @@ def _lateral(guidance_now, x, aux, decision, p, tab, c, tel, u, airborne):
         y, y_dot, y_cmd = aux[Aux.beta_g], aux[Aux.beta_g_dot], c[Ctl.beta_cmd]
     else:
         y, y_dot, y_cmd = aux[Aux.yaw], x[State.omega_y] / math.cos(aux[Aux.pitch]), 0.0
-    if int(p[Par.lat_ctrl]) == Lateral.MPC:
-        acc_yaw, acc_roll = lateral_mpc(
-            y_cmd, y, y_dot, aux[Aux.gamma_V], gamma_V_dot, alpha, airborne, p
-        )
-    else:
-        acc_yaw, acc_roll = lateral_feedback(
-            y_cmd, y, y_dot, x, aux, gamma_V_dot, airborne, tab, p, c
-        )
+    acc_yaw, acc_roll = _lateral_law(
+        int(p[Par.lat_ctrl]), y_cmd, y, y_dot, x, aux, gamma_V_dot, airborne, tab, p, c
+    )
     known = _known_thrust_moment(decision, x[State.throttle], x[State.t_fail], p)
     (
         u[Cmd.delta_nw_cmd],
@@ -198,20 +253,5 @@ def controller(t, tick, liftoff_now, x, aux, d, p, tab, c, tel, u):
     else:
         tau_program = program_time(tau_att, airborne, p)  # no preview of the late rise
         law = int(p[Par.pitch_ctrl])
-        if law == Pitch.LQR or law == Pitch.PID:
-            de = pitch_feedback(alpha_cmd, x, aux, airborne, tab, p, c, tau_program)
-        else:
-            acc = mpc_acceleration(
-                alpha_cmd, aux[Aux.alpha], x[State.omega_z], aux[Aux.theta_dot], tab, p, tau_program
-            )
-            free = phase != Phase.THREE_WHEEL  # on three wheels the demand must grow: the nose
-            K = c[Ctl.K_F] if law == Pitch.IMPC or law == Pitch.CMPC else 1.0
-            if law == Pitch.CMPC:
-                de = cmpc_elevator(
-                    acc, alpha_cmd, x, aux, M_F0, K * E + G, u, free, tab, p, c, tel, tau_program
-                )
-            else:
-                if free:
-                    acc = rate_limited(acc, x[State.omega_z], p)
-                de = elevator_for(acc, K, M_F0, E, G, p)
+        de = _pitch_law(law, alpha_cmd, x, aux, phase, M_F0, E, G, u, tab, p, c, tel, tau_program)
     u[Cmd.delta_e_cmd] = de

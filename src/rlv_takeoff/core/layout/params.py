@@ -297,7 +297,9 @@ class Mode(IntEnum):
 
 
 class Pitch(IntEnum):
-    """The pitch controller (``Par.pitch_ctrl``)."""
+    """The pitch controller (``Par.pitch_ctrl``; ``control.pitch`` by its name in lower case).
+    Each member is a law of ``gnc.control``'s dispatch and an entry of the shell's registry
+    (``design.controllers``)."""
 
     MPC = 0
     IMPC = 1
@@ -307,7 +309,8 @@ class Pitch(IntEnum):
 
 
 class Lateral(IntEnum):
-    """The lateral controller (``Par.lat_ctrl``): the moment demands that feed the allocation."""
+    """The lateral controller (``Par.lat_ctrl``; ``control.lateral`` by its name in lower case):
+    the moment demands that feed the allocation. As ``Pitch``: dispatched and registered."""
 
     MPC = 0
     PID = 1

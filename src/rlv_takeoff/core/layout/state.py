@@ -291,6 +291,21 @@ class Status(IntEnum):
     non_finite_state = 7
     log_full = 8
     stopped = 9
+    unknown_law = 10  # a pitch or lateral law code the core does not fly (gnc.control)
+
+
+# what a failed run's metrics say of its status (``failure_reason``), by the status's name;
+# the nominal design's failures say the same
+FAILURES = {
+    "tail_strike": "tail strike",
+    "runway_excursion": "runway excursion",
+    "runway_overrun": "runway overrun",
+    "ground_contact_after_liftoff": "hard ground contact after lift-off",
+    "time_limit": "time limit before the safe altitude",
+    "non_finite_state": "non-finite state",
+    "log_full": "recorder full",
+    "unknown_law": "a control law code the core does not fly (control.pitch or control.lateral)",
+}
 
 
 class EvCol(Table):

@@ -6,7 +6,7 @@ import math
 import numpy as np
 
 from rlv_takeoff.core._jit import njit
-from rlv_takeoff.core.gnc.control import controller
+from rlv_takeoff.core.gnc.control import controller, known_laws
 from rlv_takeoff.core.gnc.mpc import controller_memory
 from rlv_takeoff.core.gnc.sensors import measure, measured_arrays, sample, truths
 from rlv_takeoff.core.layout import (
@@ -274,6 +274,8 @@ def fly(x0, d0, p, tab, log, events, stats):
     n_ev = _fire_negative(PASSED_AT_START, t, x, u, d, p, g0, xdot, aux, events, n_ev)[0]
     _record(log, n_log, t, x, u, d, aux, c, tel, p, tab, sens, stats)
     n_log += 1
+    if not known_laws(p):  # a law code the dispatch does not wire flies nothing in its place
+        return n_log, n_ev, Status.unknown_law
     for i in range(n_steps):
         t = i * dt
         if timed_faults:  # tested here: a call hands its arrays over at a cost, every step
