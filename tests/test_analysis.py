@@ -15,6 +15,7 @@ from rlv_takeoff.analysis import lti as laws
 from rlv_takeoff.cli.main import app
 from rlv_takeoff.core import layout as lay
 from rlv_takeoff.design.gains import mpc_first_row
+from rlv_takeoff.design.lti_forms import mpc_gains
 from rlv_takeoff.studies.loop_analysis import analyse, at_points, key_times, margins, step_of
 
 
@@ -58,7 +59,7 @@ def test_the_paper_mpc_law_and_its_gains(run, points):
     sc = run.scenario
     g = mpc_first_row(sc.mpc.horizon_steps, sc.control.period_s, sc.mpc.Q)
     K = rt.controller_lti(run, points["climb"], name="mpc")
-    K_p, K_d = laws.mpc_gains(K.point.p)
+    K_p, K_d = mpc_gains(K.point.p)
     assert K_p == pytest.approx(g.sum(), rel=1e-12)
     assert K_d == pytest.approx(sc.control.period_s * g @ np.arange(1, g.size + 1), rel=1e-12)
     # n = 100, Q = 100: u = 9.46 (alpha_c - alpha) - 4.35 alpha', omega_n 3.07 rad/s, zeta 0.71

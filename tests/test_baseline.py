@@ -11,8 +11,9 @@ import pytest
 import rlv_takeoff as rt
 from rlv_takeoff.config import load_scenario, override
 from rlv_takeoff.core import layout as lay
-from rlv_takeoff.core.gnc.feedback import lateral_feedback, pitch_feedback
+from rlv_takeoff.core.gnc.feedback import lateral_pid, pitch_pid
 from rlv_takeoff.design import baseline_gains as bl
+from rlv_takeoff.design import schedules as sch
 from rlv_takeoff.design.nominal import cached_design
 from rlv_takeoff.design.pack import pack
 
@@ -25,16 +26,18 @@ def design():
     sc, vehicle = load_scenario("nominal")
     sc = override(sc, control={"pitch": "lqr", "lateral": "lqr"})
     nominal = cached_design(sc, vehicle)
-    return sc, vehicle, nominal, bl.nominal_run(sc, vehicle, nominal)
+    return sc, vehicle, nominal, sch.nominal_run(sc, vehicle, nominal, rt.simulate)
 
 
 @pytest.mark.parametrize("airborne", [False, True])
 def test_the_pitch_lqr_table_is_lqr_of_the_linearisation(design, airborne):
     sc, vehicle, nominal, run = design
-    schedules = bl.cached_schedules(sc, vehicle, nominal)
+    schedules = sch.cached_schedules(sc, vehicle, nominal, rt.simulate)
     table = schedules.pitch_air if airborne else schedules.pitch_ground
     k = 3
-    G = rt.linearize(run, bl.points(run, airborne)[k], overrides={"control.attitude": "controlled"})
+    G = rt.linearize(
+        run, sch.points(run, airborne)[k], overrides={"control.attitude": "controlled"}
+    )
     s = G.state_labels
     idx = [s.index("alpha" if airborne else "pitch"), s.index("omega_z"), s.index("delta_e")]
     Q = np.diag([1 / (2 * RAD) ** 2, 1 / (5 * RAD) ** 2, 1 / (30 * RAD) ** 2])
@@ -51,8 +54,8 @@ def test_the_pitch_lqr_table_is_lqr_of_the_linearisation(design, airborne):
 
 def test_the_lateral_lqr_table_is_lqr_of_the_allocated_plane(design):
     sc, vehicle, nominal, run = design
-    schedules = bl.cached_schedules(sc, vehicle, nominal)
-    t = bl.points(run, True, sc.lateral.V_on_mps)[2]
+    schedules = sch.cached_schedules(sc, vehicle, nominal, rt.simulate)
+    t = sch.points(run, True, sc.lateral.V_on_mps)[2]
     G = rt.linearize(run, t, plane="lateral", overrides={"control.attitude": "controlled"})
     A, B, a_max = bl.lateral_model(G, vehicle)
     Q = np.diag(1.0 / np.square(bl.LATERAL_MAX))
@@ -67,7 +70,7 @@ def test_the_pid_rule_places_its_poles(design):
     _, _, _, run = design
     for airborne in (False, True):
         G = rt.linearize(
-            run, bl.points(run, airborne)[0], overrides={"control.attitude": "controlled"}
+            run, sch.points(run, airborne)[0], overrides={"control.attitude": "controlled"}
         )
         A, B = bl.pitch_pid_model(G)
         poles = np.linalg.eigvals(A - B @ bl.pitch_pid(G)[None, :])
@@ -82,7 +85,7 @@ def _pid_law(design):
     """A tick of the pitch PID at 5 s past the nominal lift-off: (command, memory) of alpha."""
     sc, vehicle, nominal, _ = design
     sc = override(sc, control={"pitch": "pid"})
-    packed = pack(sc, vehicle, nominal, bl.cached_schedules(sc, vehicle, nominal))
+    packed = pack(sc, vehicle, nominal, sch.cached_schedules(sc, vehicle, nominal, rt.simulate))
     x, aux, c = packed.x0.copy(), np.zeros(lay.N_A), np.zeros(lay.N_C)
     tau = nominal.t_liftoff + 5.0
     aux[lay.Aux.V_air] = nominal.column("V")[int(tau / nominal.dt)]
@@ -90,7 +93,7 @@ def _pid_law(design):
 
     def tick(alpha: float) -> float:
         aux[lay.Aux.alpha] = alpha
-        return pitch_feedback(alpha_c, x, aux, True, packed.tab, packed.p, c, tau)
+        return pitch_pid(alpha_c, x, aux, True, packed.tab, packed.p, c, tau)
 
     return tick, c, alpha_c, packed.p[lay.Par.de_max]
 
@@ -112,14 +115,14 @@ def test_the_lateral_pid_integrator_holds_while_a_yaw_effector_is_at_its_limit(d
     freely, and freezes its integral while either sits at its limit (docs/controllers.md)."""
     sc, vehicle, nominal, _ = design
     sc = override(sc, control={"lateral": "pid"})
-    packed = pack(sc, vehicle, nominal, bl.cached_schedules(sc, vehicle, nominal))
+    packed = pack(sc, vehicle, nominal, sch.cached_schedules(sc, vehicle, nominal, rt.simulate))
     p, tab = packed.p, packed.tab
     x, aux, c = packed.x0.copy(), np.zeros(lay.N_A), np.zeros(lay.N_C)
     aux[lay.Aux.V_air] = 60.0
 
     def ticks(n: int) -> float:
         for _ in range(n):  # beta 2 deg above a zero command, on the runway
-            acc_yaw, _ = lateral_feedback(0.0, 2 * RAD, 0.0, x, aux, 0.0, False, tab, p, c)
+            acc_yaw, _ = lateral_pid(0.0, 2 * RAD, 0.0, x, aux, 0.0, False, tab, p, c)
         return acc_yaw
 
     free = ticks(100)
@@ -140,7 +143,7 @@ def test_a_step_of_the_command_moves_the_angle_its_way(design):
     tick, _, alpha_c, _ = _pid_law(design)
     assert tick(alpha_c - RAD) < tick(alpha_c)  # alpha below alpha_c: nose-up elevator (< 0)
     _, _, _, run = design
-    G = rt.linearize(run, bl.points(run, True)[3], overrides={"control.attitude": "controlled"})
+    G = rt.linearize(run, sch.points(run, True)[3], overrides={"control.attitude": "controlled"})
     A, B = bl.pitch_model(G)
     K = bl.pitch_lqr(G)
     # alpha_c enters as the reference of the first state: u = -K (z - [alpha_c, 0, 0])
@@ -158,7 +161,7 @@ def test_a_step_of_the_sideslip_command_moves_the_sideslip_its_way(design):
     _, vehicle, _, run = design
     times = np.linspace(0.0, 5.0, 501)
     for airborne in (False, True):
-        t = bl.points(run, airborne, 10.0)[3]
+        t = sch.points(run, airborne, 10.0)[3]
         G = rt.linearize(run, t, plane="lateral", overrides={"control.attitude": "controlled"})
         A, B, _ = bl.lateral_model(G, vehicle)
         K = bl.lateral_lqr(G, vehicle).reshape(B.shape[1], -1)
@@ -175,10 +178,10 @@ def test_a_step_of_the_sideslip_command_moves_the_sideslip_its_way(design):
 
 def test_the_design_is_made_once_and_a_baseline_run_linearises(design):
     sc, vehicle, nominal, _ = design
-    first = bl.cached_schedules(sc, vehicle, nominal)
+    first = sch.cached_schedules(sc, vehicle, nominal, rt.simulate)
     # what the controllers do not know (the truth's uncertainty) shares the design
     other = override(sc, uncertainty={"lift": 0.9})
-    assert bl.cached_schedules(other, vehicle, cached_design(other, vehicle)) is first
+    assert sch.cached_schedules(other, vehicle, cached_design(other, vehicle), rt.simulate) is first
     result = rt.simulate(other, vehicle)
     assert result.schedules is first
     G = rt.linearize(result, result.metrics["t_liftoff_s"] + 5.0)

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 import rlv_takeoff as rt
-from rlv_takeoff.analysis.linear import jacobians, operating_points, plane_of
 from rlv_takeoff.core import layout as lay
 from rlv_takeoff.core.plant.eom import derivatives
+from rlv_takeoff.design.linearize import jacobians, operating_points, plane_of
 
 
 @pytest.fixture(scope="module")

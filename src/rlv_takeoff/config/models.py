@@ -27,7 +27,8 @@ from pydantic import (
 )
 
 from rlv_takeoff.config.errors import ConfigError, describe
-from rlv_takeoff.core.layout import SHOWN, Sens
+from rlv_takeoff.core.layout import SHOWN, Pitch, Sens
+from rlv_takeoff.core.layout import Lateral as LateralCode
 
 Pos = Annotated[float, Field(gt=0.0)]
 NonNeg = Annotated[float, Field(ge=0.0)]
@@ -426,14 +427,25 @@ class PitchHold(Strict):
     kd: NonNeg = 2.0  # deg per deg/s of pitch rate
 
 
+# the laws by name: the core's codes in lower case (design.controllers registers each)
+if TYPE_CHECKING:
+    from typing import TypeAlias
+
+    PitchLaw: TypeAlias = str
+    LateralLaw: TypeAlias = str
+else:
+    PitchLaw = Literal[tuple(law.name.lower() for law in Pitch)]
+    LateralLaw = Literal[tuple(law.name.lower() for law in LateralCode)]
+
+
 class Control(Strict):
     """How the vehicle is flown: open-loop schedules, the paper's closed loop, or the nominal
     program itself (what the nominal design flies: rotation at ``nominal.V_R_mps``)."""
 
     mode: Literal["open-loop", "closed-loop", "nominal-program"] = "open-loop"
     attitude: Literal["controlled", "ideal"] = "controlled"
-    pitch: Literal["impc", "mpc", "lqr", "pid", "cmpc"] = "impc"
-    lateral: Literal["mpc", "pid", "lqr"] = "mpc"
+    pitch: PitchLaw = "impc"
+    lateral: LateralLaw = "mpc"
     period_s: Pos = 0.01
     throttle: ThrottleSchedule = ThrottleSchedule()
     elevator: ElevatorSchedule = ElevatorSchedule()

@@ -1,27 +1,23 @@
 """Design of the baseline laws (docs/controllers.md): gain tables against the airspeed for the
-LQR and PID pitch laws and the PID and LQR lateral laws of ``core.baseline_laws``, made on
-the linearisation (``linear``) of the nominal program as designed, simulated: the ideal-
-attitude flight the nominal is sampled from, linearised with the attitude controlled.
-
-Designed once per nominal design (``nominal.design_key``) in a process, as the nominal is:
-a campaign pays for one design, not one per case.
+LQR and PID pitch laws and the PID and LQR lateral laws of ``core.gnc.feedback``, each a
+function of the plants it is designed on (``Basis``: the linearisations of the nominal program
+as designed, flown, with the attitude controlled). The registry (``controllers``) names each
+law's design; ``schedules`` makes them.
 """
 
 from __future__ import annotations
 
 import functools
 import math
-from collections import OrderedDict
+from collections.abc import Callable
+from typing import Any, Protocol
 
 import control as ct
 import numpy as np
 
-from rlv_takeoff.analysis.linear import linearize
 from rlv_takeoff.config import Scenario, Vehicle
 from rlv_takeoff.core import layout as lay
-from rlv_takeoff.design.nominal import DESIGN_CACHE_SIZE, design_key, design_scenario
-from rlv_takeoff.design.trajectory import Nominal, Schedules
-from rlv_takeoff.simulation.flight import Result, simulate
+from rlv_takeoff.design.point import Linearized
 
 RAD = math.pi / 180.0
 # Bryson's rule: Q = diag(1 / z_max^2), R = diag(1 / u_max^2) with the largest acceptable
@@ -42,8 +38,6 @@ LATERAL_MAX = (3.0 * RAD, 5.0 * RAD, 10.0 * RAD, 10.0 * RAD)
 PID_OMEGA_N = 3.0  # rad/s
 PID_ZETA = 0.7
 PID_INTEGRAL_POLE = 0.5  # rad/s
-POINTS = 8  # table points per contact regime, evenly spaced in the nominal's time
-EMPTY = np.zeros((1, 0))
 REGIMES = (False, True)  # the runway, then airborne (whether the table is the airborne one)
 
 
@@ -53,33 +47,6 @@ def pid_poles() -> np.ndarray:
     wd = PID_OMEGA_N * math.sqrt(1.0 - PID_ZETA**2)
     re = -PID_ZETA * PID_OMEGA_N
     return np.array([complex(re, wd), complex(re, -wd), -PID_INTEGRAL_POLE])
-
-
-def nominal_run(scenario: Scenario, vehicle: Vehicle, nominal: Nominal) -> Result:
-    """The nominal program as designed (ideal attitude, rotation at the nominal's V_R),
-    simulated, logged at every step."""
-    return simulate(design_scenario(scenario, nominal.V_R), vehicle)
-
-
-def points(run: Result, airborne: bool, V_from: float = 0.0) -> np.ndarray:
-    """POINTS times of ``run`` in one contact regime (airborne, or on the runway once the
-    speed reaches V_from; the pitch plane exists there only on two wheels): evenly spaced,
-    inside the regime's rows."""
-    t, phase, V = run.column("t_s"), run.column("phase"), run.column("V_mps")
-    if airborne:
-        inside = phase == lay.Phase.AIRBORNE
-    elif V_from > 0.0:
-        inside = (phase != lay.Phase.AIRBORNE) & (V >= V_from)
-    else:
-        inside = phase == lay.Phase.TWO_WHEEL
-    span = t[inside]
-    return np.linspace(span[0], span[-1], POINTS + 2)[1:-1]
-
-
-def systems(run: Result, times: np.ndarray, plane: str) -> list:
-    """The linearisations of the nominal run at ``times``, its attitude controlled (the plant
-    the laws fly, at the nominal's own operating point)."""
-    return linearize(run, times, plane=plane, overrides={"control.attitude": "controlled"})
 
 
 def _block(G, names: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
@@ -163,38 +130,58 @@ def lateral_pid() -> tuple[np.ndarray, np.ndarray]:
     return np.array(yaw), np.array([*yaw, w * w, 2.0 * z * w])
 
 
-def _table(Gs: list, law) -> np.ndarray:
-    V = [G.point.aux0[lay.Aux.V_air] for G in Gs]
-    return np.vstack([V, np.array([law(G) for G in Gs]).T])
+class Basis(Protocol):
+    """What a law's gain design reads (``schedules.Basis`` is one): the scenario, the vehicle
+    and the plants of the nominal run as designed, linearised in one plane and contact regime
+    (airborne, or on the runway from the speed V_from), each with its point."""
+
+    @property
+    def scenario(self) -> Scenario: ...
+    @property
+    def vehicle(self) -> Vehicle: ...
+
+    def plants(self, plane: str, airborne: bool, V_from: float = 0.0) -> list[Linearized]:
+        """The plants at evenly spaced times of the regime, the attitude controlled."""
+        ...
 
 
-def design_schedules(scenario: Scenario, vehicle: Vehicle, nominal: Nominal) -> Schedules:
-    """The gain tables of the laws ``scenario`` flies (empty for the paper's)."""
-    run = nominal_run(scenario, vehicle, nominal)
-    pitch_law = {"lqr": pitch_lqr, "pid": pitch_pid}.get(scenario.control.pitch)
-    pitch = [EMPTY, EMPTY]
-    if pitch_law is not None:
-        pitch = [_table(systems(run, points(run, air), "pitch"), pitch_law) for air in REGIMES]
-    lateral = [EMPTY, EMPTY]
-    if scenario.control.lateral == "lqr":
-        V_on = max(scenario.lateral.V_on_mps, 1.0)  # the sideslip means nothing at rest
-        law = functools.partial(lateral_lqr, vehicle=vehicle)
-        lateral = [_table(systems(run, points(run, air, V_on), "lateral"), law) for air in REGIMES]
-    elif scenario.control.lateral == "pid":  # one breakpoint: the gains hold at every speed
-        lateral = [np.concatenate([[0.0], k])[:, None] for k in lateral_pid()]
-    return Schedules(*pitch, *lateral)
+Tables = tuple[np.ndarray, np.ndarray]  # (runway, airborne): airspeeds, then a row per gain
 
 
-_SCHEDULES: OrderedDict[str, Schedules] = OrderedDict()
+def table(plants: list[Linearized], law: Callable[[Any], np.ndarray]) -> np.ndarray:
+    """The gain table of ``law`` (a function of a plant) over ``plants``: their airspeeds,
+    then a row per gain."""
+    V = [plant.point.aux0[lay.Aux.V_air] for plant in plants]
+    return np.vstack([V, np.array([law(plant.system) for plant in plants]).T])
 
 
-def cached_schedules(scenario: Scenario, vehicle: Vehicle, nominal: Nominal) -> Schedules:
-    """``design_schedules``, made once per nominal design (its key covers the control
-    settings) in this process and reused."""
-    key = design_key(scenario, vehicle)
-    if key not in _SCHEDULES:
-        _SCHEDULES[key] = design_schedules(scenario, vehicle, nominal)
-        if len(_SCHEDULES) > DESIGN_CACHE_SIZE:
-            _SCHEDULES.popitem(last=False)
-    _SCHEDULES.move_to_end(key)
-    return _SCHEDULES[key]
+def scheduled(
+    basis: Basis, plane: str, law: Callable[[Any], np.ndarray], V_from: float = 0.0
+) -> Tables:
+    """The tables of ``law`` on the runway and airborne (``REGIMES``)."""
+    runway, airborne = (table(basis.plants(plane, air, V_from), law) for air in REGIMES)
+    return runway, airborne
+
+
+def design_pitch_lqr(basis: Basis) -> Tables:
+    """The pitch LQR's gains (``pitch_lqr``) along the nominal, on two wheels and airborne."""
+    return scheduled(basis, "pitch", pitch_lqr)
+
+
+def design_pitch_pid(basis: Basis) -> Tables:
+    """The pitch PID's gains (``pitch_pid``) along the nominal, on two wheels and airborne."""
+    return scheduled(basis, "pitch", pitch_pid)
+
+
+def design_lateral_lqr(basis: Basis) -> Tables:
+    """The lateral LQR's gains (``lateral_lqr``) along the nominal from the speed where the
+    lateral laws start (the sideslip means nothing at rest), on the runway and airborne."""
+    V_on = max(basis.scenario.lateral.V_on_mps, 1.0)
+    law = functools.partial(lateral_lqr, vehicle=basis.vehicle)
+    return scheduled(basis, "lateral", law, V_on)
+
+
+def design_lateral_pid(basis: Basis) -> Tables:
+    """The lateral PID's gains (``lateral_pid``): one breakpoint, they hold at every speed."""
+    runway, airborne = (np.concatenate([[0.0], k])[:, None] for k in lateral_pid())
+    return runway, airborne

@@ -17,6 +17,7 @@ from rlv_takeoff.config.models import Scenario, Vehicle, sensor_keys
 from rlv_takeoff.core import layout as lay
 from rlv_takeoff.core.plant.frames import quat_from_euler
 from rlv_takeoff.core.plant.gear import ANTISKID_EFFICIENCY, WET_BRAKING
+from rlv_takeoff.design.controllers import flown
 from rlv_takeoff.design.gains import (
     constrained_mpc,
     mpc_first_row,
@@ -140,12 +141,13 @@ def _params(
     here (modes, the nominal's timing, the damping of (20), the table offsets)."""
     root = {**s.model_dump(), "vehicle": v.model_dump()}
     V_R = nominal.V_R if nominal is not None else s.nominal.V_R_mps or 0.0
+    pitch, lateral = flown(s)
     computed = {
         "elev_by_speed": float(s.control.elevator.by == "V_mps"),
         "mode": MODES[s.control.mode],
         "ideal_attitude": float(s.control.attitude == "ideal"),
-        "pitch_ctrl": lay.Pitch[s.control.pitch.upper()],
-        "lat_ctrl": lay.Lateral[s.control.lateral.upper()],
+        "pitch_ctrl": pitch.code,
+        "lat_ctrl": lateral.code,
         "nom_dt": nominal.dt if nominal else s.control.period_s,
         "nom_t_rotation": nominal.t_rotation if nominal else 0.0,
         "nom_t_liftoff": nominal.t_liftoff if nominal else 0.0,
@@ -253,9 +255,9 @@ def _tables(
 
 
 def baseline_laws(s: Scenario) -> bool:
-    """Whether ``s`` flies a baseline law (LQR or PID, pitch or lateral), whose gains are
-    designed on the nominal (``baseline``)."""
-    return s.control.pitch in ("lqr", "pid") or s.control.lateral != "mpc"
+    """Whether ``s`` flies a law whose gain tables are designed on the nominal (a registered
+    design: the baseline laws, ``schedules``)."""
+    return any(c.design is not None for c in flown(s))
 
 
 def _initial(s: Scenario, v: Vehicle) -> tuple[np.ndarray, np.ndarray]:
@@ -302,7 +304,7 @@ def pack(
     nominal : Nominal, optional
         The nominal trajectory; the closed loop needs it (``nominal.design_nominal``).
     schedules : Schedules, optional
-        The gain tables of the baseline laws (``baseline.cached_schedules``); a closed loop
+        The gain tables of the baseline laws (``schedules.cached_schedules``); a closed loop
         that flies one needs them.
 
     Returns
@@ -316,7 +318,7 @@ def pack(
     if scenario.control.mode == "closed-loop" and nominal is None:
         raise ValueError("the closed loop needs a nominal trajectory (nominal.design_nominal)")
     if scenario.control.mode == "closed-loop" and schedules is None and baseline_laws(scenario):
-        raise ValueError("a baseline law needs its gain tables (baseline.cached_schedules)")
+        raise ValueError("a baseline law needs its gain tables (schedules.cached_schedules)")
     # one BLAS thread: the last bits of a multithreaded solve or product depend on the thread
     # count, and a run must give the same bits in any process (a campaign's rerun, the CLI)
     with threadpool_limits(limits=1, user_api="blas"):

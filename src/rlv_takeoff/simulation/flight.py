@@ -16,6 +16,7 @@ from rlv_takeoff.core import layout as lay
 from rlv_takeoff.core.entry import announce_compilation, run_packed
 from rlv_takeoff.design.nominal import DesignError, cached_design
 from rlv_takeoff.design.pack import Packed, baseline_laws, pack
+from rlv_takeoff.design.schedules import cached_schedules
 from rlv_takeoff.design.trajectory import Nominal, Schedules
 from rlv_takeoff.simulation.metrics import DESIGN_FAILED, no_rows, takeoff_metrics
 
@@ -113,12 +114,8 @@ def prepare(
     nominal = schedules = None
     if scenario.control.mode == "closed-loop":
         nominal = cached_design(scenario, vehicle)
-        if baseline_laws(scenario):
-            from rlv_takeoff.design.baseline_gains import (
-                cached_schedules,  # it linearises runs: linear imports this
-            )
-
-            schedules = cached_schedules(scenario, vehicle, nominal)
+        if baseline_laws(scenario):  # designed on the nominal as flown by ``simulate``
+            schedules = cached_schedules(scenario, vehicle, nominal, simulate)
     return pack(scenario, vehicle, nominal=nominal, schedules=schedules), nominal, schedules
 
 

@@ -9,7 +9,7 @@ import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, get_args
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -18,6 +18,7 @@ from matplotlib.figure import Figure
 from rlv_takeoff.config import Scenario, Vehicle, load_scenario, override
 from rlv_takeoff.config.models import Control
 from rlv_takeoff.core.layout import BETA_MIN_AIRSPEED_MPS
+from rlv_takeoff.design.controllers import registered
 from rlv_takeoff.files.results import staged
 from rlv_takeoff.simulation.flight import Result, simulate
 from rlv_takeoff.studies.envelope import ROWS, values
@@ -50,19 +51,16 @@ class Controller:
         return {"control": control}
 
 
-def _choices(field: str) -> tuple[str, ...]:
-    """The names a ``control`` key takes (its Literal), the paper's first; one if absent."""
-    if field not in Control.model_fields:
-        return ("mpc",)
-    return tuple(get_args(Control.model_fields[field].annotation))
-
-
 def controllers() -> tuple[Controller, ...]:
-    """The paper's pair, then every other pitch law with the paper's lateral law, then every
-    other lateral law with the paper's pitch law."""
+    """The paper's pair, then every other registered pitch law with the paper's lateral law,
+    then every other lateral law with the paper's pitch law (``design.controllers``)."""
     paper = Controller(*PAPER_LAWS)
-    pitch = [Controller(p, paper.lateral) for p in _choices("pitch") if p != paper.pitch]
-    lateral = [Controller(paper.pitch, q) for q in _choices("lateral") if q != paper.lateral]
+    pitch = [
+        Controller(c.name, paper.lateral) for c in registered("pitch") if c.name != paper.pitch
+    ]
+    lateral = [
+        Controller(paper.pitch, c.name) for c in registered("lateral") if c.name != paper.lateral
+    ]
     return (paper, *pitch, *lateral)
 
 

@@ -18,9 +18,10 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from rlv_takeoff.analysis.linear import OperatingPoint, jacobians, operating_points, plane_of
 from rlv_takeoff.analysis.lti import law
 from rlv_takeoff.core import layout as lay
+from rlv_takeoff.design.linearize import linearized
+from rlv_takeoff.design.point import Linearized, RunPoint
 from rlv_takeoff.files.results import staged
 from rlv_takeoff.simulation.flight import Result
 
@@ -50,7 +51,7 @@ class Loops:
     outputs, the same with the outer loops' states held (``HELD``), the law's feedback and
     reference parts, and each loop's gain L by the actuator command it is broken at."""
 
-    point: OperatingPoint
+    point: RunPoint
     controller: str
     measured: list[str]
     references: list[str]
@@ -99,20 +100,21 @@ def holding(G: Any, names: tuple[str, ...]) -> Any:
     )
 
 
-def loops(G: Any, K: Any, controller: str) -> Loops:
-    """The loops of the law ``K`` on the plant ``G`` (both at ``G.point``)."""
+def loops(linear: Linearized, K: Any, controller: str) -> Loops:
+    """The loops of the law ``K`` on the linearised plant ``linear`` (both at its point)."""
+    G, point = linear.system, linear.point
     measured = [name for name in K.input_labels if name in G.output_labels]
     references = [name for name in K.input_labels if name not in G.output_labels]
     commands = list(K.output_labels)
-    lag = delay(G.point.p[lay.Par.control_period], commands)
+    lag = delay(point.p[lay.Par.control_period], commands)
     plant = G[measured, commands] * lag
-    airborne = G.point.phase == lay.Phase.AIRBORNE
-    held_states = HELD.get((G.point.plane, airborne), HELD_LATERAL)
+    airborne = point.phase == lay.Phase.AIRBORNE
+    held_states = HELD.get((point.plane, airborne), HELD_LATERAL)
     held = holding(G, held_states)[measured, commands] * lag
     feedback, reference = K[commands, measured], K[commands, references]
     live = [i for i in range(len(commands)) if np.any(feedback[[i], :].dcgain() != 0.0)]
     gains = {commands[i]: broken_at(plant, feedback, i) for i in live}
-    return Loops(G.point, controller, measured, references, plant, held, feedback, reference, gains)
+    return Loops(point, controller, measured, references, plant, held, feedback, reference, gains)
 
 
 def margins(L: Any) -> dict[str, Any]:
@@ -181,18 +183,8 @@ def at_points(
 ) -> list[Loops]:
     """The loops of ``controller`` at the log rows nearest to ``times``."""
     chosen = law(controller)
-    out = []
-    for op in operating_points(result, times, chosen.plane, overrides):
-        coords = plane_of(op.plane, op.phase)
-        G = ct.ss(
-            *jacobians(op),
-            states=list(coords.states),
-            inputs=list(coords.inputs),
-            outputs=list(coords.outputs),
-        )
-        G.point = op
-        out.append(loops(G, chosen.at(op), controller))
-    return out
+    plants = linearized(result, times, chosen.plane, overrides)
+    return [loops(plant, chosen.at(plant.point), controller) for plant in plants]
 
 
 def analysis_times(result: Result, every_s: float = EVERY_S) -> np.ndarray:
