@@ -16,7 +16,7 @@ from rlv_takeoff.core import layout as lay
 from rlv_takeoff.core.entry import run_packed
 from rlv_takeoff.core.layout.state import FAILURES
 from rlv_takeoff.design.controllers import PLANES, REGISTRY, flown, registered, spec
-from rlv_takeoff.design.pack import baseline_laws
+from rlv_takeoff.design.pack import baseline_laws, pack
 from rlv_takeoff.simulation.flight import prepare
 from rlv_takeoff.simulation.metrics import takeoff_metrics
 from rlv_takeoff.studies.comparison import controllers
@@ -139,3 +139,19 @@ def test_the_comparison_pairs_every_registered_law_with_the_paper():
     expected |= {(c.name, PAPER["lateral"]) for c in registered("pitch")}
     expected |= {(PAPER["pitch"], c.name) for c in registered("lateral")}
     assert pairs == expected and len(controllers()) == len(expected)
+
+
+def test_the_nominal_design_names_an_unwired_code(monkeypatch):
+    """The nominal program packs the scenario's law codes too: an unwired one fails the design
+    with the status's words, not as a program that never lifted off."""
+    from rlv_takeoff.design import nominal
+
+    def unwired(*args, **kwargs):
+        packed = pack(*args, **kwargs)
+        packed.p[lay.Par.pitch_ctrl] = max(lay.Pitch) + 1
+        return packed
+
+    monkeypatch.setattr(nominal, "pack", unwired)
+    scenario, vehicle = load_scenario("nominal")
+    with pytest.raises(nominal.DesignError, match=FAILURES["unknown_law"].split(" (")[0]):
+        nominal.design_nominal(*validate_scenario(scenario, vehicle))

@@ -147,7 +147,8 @@ def design_nominal(scenario: Scenario, vehicle: Vehicle) -> Nominal:
     log, events, status, _ = run_packed(packed)
     status_name = lay.Status(status).name
     times = {lay.Ev(int(e[lay.EvCol.code])).name: e[lay.EvCol.t] for e in events}
-    if status_name != "safe_altitude" and "liftoff" not in times:
+    flew = status_name != lay.Status.unknown_law.name  # no law code to fly: it never started
+    if status_name != "safe_altitude" and "liftoff" not in times and flew:
         end = log[-1]
         raise DesignError(
             f"no lift-off: still on the runway after {end[lay.Log.t_s]:.0f} s "
