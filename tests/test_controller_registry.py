@@ -55,7 +55,9 @@ def test_the_scenario_accepts_exactly_the_registered_names():
     sc, vehicle = load_scenario("nominal")
     for plane in PLANES:
         names = tuple(c.name for c in registered(plane))
-        assert typing.get_args(Control.model_fields[plane].annotation) == names
+        accepted = typing.get_args(Control.model_fields[plane].annotation)
+        assert sorted(accepted) == sorted(names) and len(accepted) == len(names)
+        assert accepted[0] == Control.model_fields[plane].default  # an error lists it first
         for name in names:
             assert (
                 getattr(

@@ -427,15 +427,24 @@ class PitchHold(Strict):
     kd: NonNeg = 2.0  # deg per deg/s of pitch rate
 
 
-# the laws by name: the core's codes in lower case (design.controllers registers each)
+# the laws by name: the core's codes in lower case (design.controllers registers each), the
+# default first (the order an error lists them in)
+PITCH_DEFAULT, LATERAL_DEFAULT = "impc", "mpc"
+
+
+def _law_names(codes: type[Pitch] | type[LateralCode], default: str) -> tuple[str, ...]:
+    names = [code.name.lower() for code in codes]
+    return (default, *(name for name in names if name != default))
+
+
 if TYPE_CHECKING:
     from typing import TypeAlias
 
     PitchLaw: TypeAlias = str
     LateralLaw: TypeAlias = str
 else:
-    PitchLaw = Literal[tuple(law.name.lower() for law in Pitch)]
-    LateralLaw = Literal[tuple(law.name.lower() for law in LateralCode)]
+    PitchLaw = Literal[_law_names(Pitch, PITCH_DEFAULT)]
+    LateralLaw = Literal[_law_names(LateralCode, LATERAL_DEFAULT)]
 
 
 class Control(Strict):
@@ -444,8 +453,8 @@ class Control(Strict):
 
     mode: Literal["open-loop", "closed-loop", "nominal-program"] = "open-loop"
     attitude: Literal["controlled", "ideal"] = "controlled"
-    pitch: PitchLaw = "impc"
-    lateral: LateralLaw = "mpc"
+    pitch: PitchLaw = PITCH_DEFAULT
+    lateral: LateralLaw = LATERAL_DEFAULT
     period_s: Pos = 0.01
     throttle: ThrottleSchedule = ThrottleSchedule()
     elevator: ElevatorSchedule = ElevatorSchedule()
