@@ -18,7 +18,8 @@ from pydantic import (
 
 from rlv_takeoff.config.base import Multiplier, NonNeg, Ordered, Pos, Strict, Unit
 from rlv_takeoff.config.vehicle import VehicleSpec, vehicle_table
-from rlv_takeoff.core.layout import SHOWN, Sens
+from rlv_takeoff.core.layout import SHOWN, Pitch, Sens
+from rlv_takeoff.core.layout import Lateral as LateralCode
 
 Angle180 = Annotated[float, Field(ge=-180.0, le=180.0)]
 Angle90 = Annotated[float, Field(ge=-90.0, le=90.0)]
@@ -156,14 +157,34 @@ class PitchHold(Strict):
     kd: NonNeg = 2.0  # deg per deg/s of pitch rate
 
 
+# the laws by name: the core's codes in lower case (design.controllers registers each), the
+# default first (the order an error lists them in)
+PITCH_DEFAULT, LATERAL_DEFAULT = "impc", "mpc"
+
+
+def _law_names(codes: type[Pitch] | type[LateralCode], default: str) -> tuple[str, ...]:
+    names = [code.name.lower() for code in codes]
+    return (default, *(name for name in names if name != default))
+
+
+if TYPE_CHECKING:
+    from typing import TypeAlias
+
+    PitchLaw: TypeAlias = str
+    LateralLaw: TypeAlias = str
+else:
+    PitchLaw = Literal[_law_names(Pitch, PITCH_DEFAULT)]
+    LateralLaw = Literal[_law_names(LateralCode, LATERAL_DEFAULT)]
+
+
 class Control(Strict):
     """How the vehicle is flown: open-loop schedules, the paper's closed loop, or the nominal
     program itself (what the nominal design flies: rotation at ``nominal.V_R_mps``)."""
 
     mode: Literal["open-loop", "closed-loop", "nominal-program"] = "open-loop"
     attitude: Literal["controlled", "ideal"] = "controlled"
-    pitch: Literal["impc", "mpc", "lqr", "pid", "cmpc"] = "impc"
-    lateral: Literal["mpc", "pid", "lqr"] = "mpc"
+    pitch: PitchLaw = PITCH_DEFAULT
+    lateral: LateralLaw = LATERAL_DEFAULT
     period_s: Pos = 0.01
     throttle: ThrottleSchedule = ThrottleSchedule()
     elevator: ElevatorSchedule = ElevatorSchedule()

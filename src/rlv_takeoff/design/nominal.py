@@ -22,15 +22,15 @@ from rlv_takeoff.config.scenario import (
 )
 from rlv_takeoff.core import layout as lay
 from rlv_takeoff.core.entry import run_packed
+from rlv_takeoff.core.layout.state import FAILURES
 from rlv_takeoff.core.plant.eom import derivatives
 from rlv_takeoff.design.pack import pack
 from rlv_takeoff.design.trajectory import Nominal
-from rlv_takeoff.simulation.metrics import FAILURES
 
 
 class DesignError(ValueError):
     """The nominal trajectory cannot be designed for this vehicle and program; the message is
-    the reason in the words of ``metrics.FAILURES`` (e.g. "runway overrun")."""
+    the reason in the words of ``layout.state.FAILURES`` (e.g. "runway overrun")."""
 
 
 DESIGN_RUNWAY_M = 100_000.0  # the design never runs out of runway: that is the run's to find
@@ -147,7 +147,8 @@ def design_nominal(scenario: Scenario, vehicle: Vehicle) -> Nominal:
     log, events, status, _ = run_packed(packed)
     status_name = lay.Status(status).name
     times = {lay.Ev(int(e[lay.EvCol.code])).name: e[lay.EvCol.t] for e in events}
-    if status_name != "safe_altitude" and "liftoff" not in times:
+    flew = status_name != lay.Status.unknown_law.name  # no law code to fly: it never started
+    if status_name != "safe_altitude" and "liftoff" not in times and flew:
         end = log[-1]
         raise DesignError(
             f"no lift-off: still on the runway after {end[lay.Log.t_s]:.0f} s "
