@@ -11,7 +11,7 @@ import pytest
 import rlv_takeoff as rt
 from rlv_takeoff.analysis.lti import LAWS
 from rlv_takeoff.config import ConfigError, load_scenario, override, validate_scenario
-from rlv_takeoff.config.models import Control
+from rlv_takeoff.config.scenario import Control
 from rlv_takeoff.core import layout as lay
 from rlv_takeoff.core.entry import run_packed
 from rlv_takeoff.core.layout.state import FAILURES
