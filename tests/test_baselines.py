@@ -8,7 +8,7 @@ import pytest
 from typer.testing import CliRunner
 
 from rlv_takeoff.cli.main import app
-from rlv_takeoff.config.models import Control
+from rlv_takeoff.config.scenario import Control
 from rlv_takeoff.simulation.flight import simulate
 from rlv_takeoff.studies.comparison import (
     Controller,
