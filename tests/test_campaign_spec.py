@@ -9,7 +9,8 @@ import pytest
 from typer.testing import CliRunner
 
 from rlv_takeoff.cli.main import app
-from rlv_takeoff.studies.campaign.spec import builtin_specs, load_spec
+from rlv_takeoff.studies.campaign.builtin import builtin_specs, description
+from rlv_takeoff.studies.campaign.spec import load_spec
 
 runner = CliRunner()
 HEAD = 'name = "bad"\nbase = "nominal"\nruns = 12\n'
@@ -125,6 +126,8 @@ def test_the_built_in_specs_load_and_are_listed():
     paper = load_spec("paper-dispersion")
     assert paper.n_cases == 2000 and "wind.crosswind_mps" in paper.keys
     assert load_spec("lift-envelope").n_cases == 90
+    for name in builtin_specs():  # what `rlv-takeoff list` says of it, read without resolving
+        assert description(name) == load_spec(name).spec.description != ""
     listed = runner.invoke(app, ["list"])
     assert listed.exit_code == 0 and "paper-dispersion" in listed.output
 

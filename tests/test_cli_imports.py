@@ -7,7 +7,6 @@ import json
 import subprocess
 import sys
 
-import pytest
 import typer
 
 from rlv_takeoff.cli import main
@@ -22,16 +21,6 @@ HEAVY = (
     "scipy",
     "control",
     "dask",
-)
-# `list` reads the built-in campaigns through studies.campaign.spec, which imports scipy.stats
-# and the campaign's store (pandas, pyarrow) and executor (the core) at its top
-LIST_THROUGH_CAMPAIGN_SPEC = (
-    "numba",
-    "rlv_takeoff.core.entry",
-    "rlv_takeoff.core.sim.loop",
-    "pandas",
-    "pyarrow",
-    "scipy",
 )
 
 PROBE = """
@@ -56,11 +45,6 @@ def test_help_imports_no_heavy_module():
     assert not imported("--help") & set(HEAVY)
 
 
-def test_list_imports_no_plotting_control_or_dask():
-    assert not imported("list") & (set(HEAVY) - set(LIST_THROUGH_CAMPAIGN_SPEC))
-
-
-@pytest.mark.xfail(strict=True, reason="studies.campaign.spec imports scipy, pandas, the core")
 def test_list_imports_no_heavy_module():
     assert not imported("list") & set(HEAVY)
 

@@ -21,7 +21,7 @@ ORDER = 30  # its place in `rlv-takeoff --help`
 @commands.command(name="list")
 def list_scenarios() -> None:
     """List the built-in scenarios and campaigns with their descriptions."""
-    from rlv_takeoff.studies.campaign.spec import builtin_specs, load_spec
+    from rlv_takeoff.studies.campaign.builtin import builtin_specs, description
 
     table = Table("scenario", "description")
     for name in builtin_names():
@@ -30,7 +30,7 @@ def list_scenarios() -> None:
     out.print(table)
     campaigns = Table("campaign (rlv-takeoff campaign run NAME)", "description")
     for name in builtin_specs():
-        campaigns.add_row(name, load_spec(name).spec.description)
+        campaigns.add_row(name, description(name))
     out.print(campaigns)
 
 

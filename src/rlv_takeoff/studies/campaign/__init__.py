@@ -17,7 +17,7 @@ _API = {
     "rerun_case": "runner",
     "stored_campaign": "spec",
     "load_spec": "spec",
-    "builtin_specs": "spec",
+    "builtin_specs": "builtin",
     "read_table": "store",
     "CampaignError": "execute",
     "STUDY": "study",  # the campaign in the studies' registry (studies.studies())

@@ -30,7 +30,8 @@ from scipy import stats
 from rlv_takeoff.config import ConfigError, Scenario, load_scenario, override, validate_scenario
 from rlv_takeoff.config.errors import describe
 from rlv_takeoff.config.keys import nest
-from rlv_takeoff.config.load import builtin_or_file, builtins
+from rlv_takeoff.config.load import builtin_or_file
+from rlv_takeoff.studies.campaign.builtin import SPECS_PACKAGE
 from rlv_takeoff.studies.campaign.execute import job_scenario
 from rlv_takeoff.studies.campaign.store import (
     METRIC_COLUMNS,
@@ -39,7 +40,6 @@ from rlv_takeoff.studies.campaign.store import (
     read_document,
 )
 
-SPECS_PACKAGE = "rlv_takeoff.studies.campaign.specs"
 MAX_RUNS = 10_000_000
 Scalar = bool | int | float | str
 Pos = Annotated[float, Field(gt=0.0)]
@@ -351,11 +351,6 @@ class Campaign:
         itself a valid spec that gives the same cases."""
         doc = self.spec.model_dump(mode="json", exclude_none=True)
         return {**doc, "scenario": self.scenario}
-
-
-def builtin_specs() -> list[str]:
-    """Names of the built-in campaign specs."""
-    return builtins(SPECS_PACKAGE)
 
 
 def load_spec(source: str | Path) -> Campaign:
