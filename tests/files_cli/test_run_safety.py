@@ -59,7 +59,7 @@ print(repr(float(rt.simulate(scenario(base, run={{"t_end_s": 1.0}})).column("ome
 
 
 def test_core_runs_with_numba_disabled():
-    tests = os.path.dirname(__file__)
+    tests = os.path.dirname(os.path.dirname(__file__))
     env = dict(os.environ, NUMBA_DISABLE_JIT="1")
     out = subprocess.run(
         [sys.executable, "-c", SHORT_BRICK.format(tests=tests)],

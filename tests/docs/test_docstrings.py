@@ -5,7 +5,7 @@ enumeration's default) does not count."""
 import ast
 from pathlib import Path
 
-SRC = Path(__file__).parent.parent / "src" / "rlv_takeoff"
+SRC = Path(__file__).parents[2] / "src" / "rlv_takeoff"
 
 
 def undocumented(source: str, module: str) -> list[str]:

@@ -91,7 +91,7 @@ def test_every_metric_is_declared_and_documented():
     m = simulate("nominal").metrics
     declared = [*METRICS, *TRACKING]
     assert [k for k in m if k in declared] == declared
-    text = (Path(__file__).parent.parent / "docs" / "metrics.md").read_text()
+    text = (Path(__file__).parents[2] / "docs" / "metrics.md").read_text()
     assert markdown_table() in text, "docs/metrics.md is out of date: regenerate its table"
     assert (
         f"holds {EVENTS_FIRST} events at first" in text and f"up to {EVENTS_MAX:,} events" in text

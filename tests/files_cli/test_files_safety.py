@@ -471,7 +471,7 @@ def test_no_announcement_when_nothing_is_compiled(tmp_path, monkeypatch, capsys,
 def test_make_clean_removes_what_the_tools_leave_in_the_checkout():
     done = subprocess.run(
         ["make", "-n", "clean"],
-        cwd=Path(__file__).parent.parent,
+        cwd=Path(__file__).parents[2],
         capture_output=True,
         text=True,
         check=True,
@@ -593,7 +593,7 @@ def test_kill_9_while_writing_leaves_a_stage_the_next_run_removes(tmp_path):
         "write_results(fake_result(rows=5), sys.argv[2])\n"
     )
     process = subprocess.Popen(
-        [sys.executable, "-c", code, str(Path(__file__).parent), str(tmp_path / "r")],
+        [sys.executable, "-c", code, str(Path(__file__).parents[1]), str(tmp_path / "r")],
         stdout=subprocess.PIPE,
         text=True,
     )

@@ -140,7 +140,7 @@ def test_a_base_file_is_taken_from_the_spec_folder(tmp_path):
 
 
 def test_the_spec_in_the_docs_is_valid(tmp_path):
-    doc = (Path(__file__).parent.parent / "docs" / "campaigns.md").read_text()
+    doc = (Path(__file__).parents[2] / "docs" / "campaigns.md").read_text()
     example = doc.split("## The spec", 1)[1].split("```text\n", 1)[1].split("```", 1)[0]
     (tmp_path / "example.toml").write_text(example)
     campaign = load_spec(tmp_path / "example.toml")

@@ -7,7 +7,7 @@ import pytest
 
 from rlv_takeoff import simulate
 
-DATA = Path(__file__).parent / "data" / "nesc"
+DATA = Path(__file__).parents[1] / "data" / "nesc"
 RATES = [
     "bodyAngularRateWrtEi_deg_s_Roll",
     "bodyAngularRateWrtEi_deg_s_Pitch",

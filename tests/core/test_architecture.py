@@ -13,7 +13,7 @@ from rlv_takeoff.core.sim.loop import fly
 from rlv_takeoff.design.nominal import design_nominal
 from rlv_takeoff.design.pack import pack
 
-ROOT = Path(__file__).parent.parent
+ROOT = Path(__file__).parents[2]
 CORE = ROOT / "src" / "rlv_takeoff" / "core"
 
 

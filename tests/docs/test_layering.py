@@ -5,7 +5,7 @@ counts: at the top of a file, inside a function, under TYPE_CHECKING."""
 import ast
 from pathlib import Path
 
-SRC = Path(__file__).parent.parent / "src" / "rlv_takeoff"
+SRC = Path(__file__).parents[2] / "src" / "rlv_takeoff"
 # lowest first; a module is on the floor of the longest prefix listed. The top-level
 # __init__ (the lazy public API) may name anything; the console script sits on the CLI.
 FLOORS = {

@@ -5,7 +5,7 @@ must round to the measurement: within half a unit of its last digit, unless the 
 otherwise. A sentence that is edited no longer matches and fails here: update its entry.
 
 Wall-clock times and sizes are not here: the docs state them as measured by a named command
-on a date, or `tests/test_reproduce.py` checks them (the size of a reproduce folder)."""
+on a date, or `tests/studies/test_reproduce.py` checks them (the size of a reproduce folder)."""
 
 from __future__ import annotations
 
@@ -28,7 +28,7 @@ from rlv_takeoff.studies.campaign import load_spec
 from rlv_takeoff.studies.campaign.spec import resolve
 from rlv_takeoff.studies.envelope import DEFAULT_POINTS, ROWS, TIME_LIMIT_S
 
-ROOT = Path(__file__).parent.parent
+ROOT = Path(__file__).parents[2]
 NUMBER = re.compile(r"[−-]?[\d,]*\.?\d+")
 
 

@@ -21,7 +21,7 @@ import pytest
 
 from rlv_takeoff.config import load_scenario
 
-ROOT = Path(__file__).parent.parent
+ROOT = Path(__file__).parents[2]
 DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 FENCE = re.compile(r"^```(\w*)\n(.*?)^```", re.S | re.M)
 EXIT = re.compile(r"#\s*exit (\d+)")

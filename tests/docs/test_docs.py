@@ -10,7 +10,7 @@ from typer.testing import CliRunner
 from rlv_takeoff.cli.main import app
 from rlv_takeoff.config import Scenario
 
-DOC = Path(__file__).parent.parent / "docs" / "scenario.md"
+DOC = Path(__file__).parents[2] / "docs" / "scenario.md"
 
 
 def _leaves(model: type[BaseModel], prefix: str = ""):

@@ -19,7 +19,7 @@ from rlv_takeoff.core.gnc.sensors import gauss_markov, measured_arrays, truth
 from rlv_takeoff.design.nominal import design_nominal
 from rlv_takeoff.design.pack import pack
 
-DOCS = Path(__file__).parent.parent / "docs"
+DOCS = Path(__file__).parents[2] / "docs"
 # open loop with the engine off: the vehicle stands on the runway, H stays 0
 AT_REST = {"throttle": {"y": [0.0]}}
 

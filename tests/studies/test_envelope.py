@@ -33,7 +33,7 @@ from rlv_takeoff.studies.envelope import (
 from rlv_takeoff.studies.envelope_figures import ENVELOPE_FIGURES, draw_envelope
 from rlv_takeoff.views.sections.envelope import envelope_section
 
-DOC = Path(__file__).parent.parent / "docs" / "envelope.md"
+DOC = Path(__file__).parents[2] / "docs" / "envelope.md"
 runner = CliRunner()
 
 

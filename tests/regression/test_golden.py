@@ -23,7 +23,7 @@ import pytest
 from rlv_takeoff import simulate
 from rlv_takeoff.config import builtin_names
 
-GOLDEN = json.loads((Path(__file__).parent / "data" / "golden_metrics.json").read_text())
+GOLDEN = json.loads((Path(__file__).parents[1] / "data" / "golden_metrics.json").read_text())
 
 
 def test_the_golden_file_covers_every_builtin():

@@ -274,7 +274,7 @@ def test_a_seed_fixes_the_turbulence(moderate):
 
 def test_none_changes_nothing(moderate):
     """Without turbulence nothing is drawn, the seed does nothing and the components are 0
-    (the golden metrics, tests/test_golden.py, hold to 1e-9 besides)."""
+    (the golden metrics, tests/regression/test_golden.py, hold to 1e-9 besides)."""
     calm = scenario(moderate, wind={"turbulence": "none"})
     packed = pack(scenario(), load_vehicle())
     assert packed.p[lay.Par.turb_n] == 0.0 and packed.p[lay.Par.turb_W20] == 0.0

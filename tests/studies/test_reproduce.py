@@ -27,7 +27,7 @@ from rlv_takeoff.views.figures import (
 pytestmark = pytest.mark.slow  # whole reproduces and campaigns
 
 runner = CliRunner()
-CLI_DOC = re.sub(r"\s+", " ", (Path(__file__).parent.parent / "docs" / "cli.md").read_text())
+CLI_DOC = re.sub(r"\s+", " ", (Path(__file__).parents[2] / "docs" / "cli.md").read_text())
 
 
 def quoted(pattern: str) -> float:
