@@ -5,7 +5,9 @@ for more, and each step's QP equals quadprog's on problems of a real takeoff."""
 import numpy as np
 import pytest
 
-from helpers import scenario
+from helpers import LONGITUDINAL_CASES, scenario
+from helpers import box_and_rate_rows as _rows
+from helpers import quadprog_solution as _quadprog
 from rlv_takeoff import load_scenario, simulate
 from rlv_takeoff.config import load_vehicle
 from rlv_takeoff.core import layout as lay
@@ -14,8 +16,6 @@ from rlv_takeoff.core.plant.atmosphere import isa
 from rlv_takeoff.design.gains import mpc_hessian
 from rlv_takeoff.design.nominal import design_nominal
 from rlv_takeoff.design.pack import pack
-from test_longitudinal import CASES
-from test_qp import _quadprog, _rows
 
 WEAK = {"uncertainty": {"pitch_moment": 0.3}}
 
@@ -33,7 +33,7 @@ def weak():
     }
 
 
-@pytest.mark.parametrize("name", CASES)
+@pytest.mark.parametrize("name", LONGITUDINAL_CASES)
 def test_cmpc_flies_the_paper_cases_to_the_safe_altitude(name):
     r = simulate(_cmpc(name))
     m = r.metrics

@@ -17,7 +17,7 @@ from rlv_takeoff.core.plant.gear import brake_coefficient
 from rlv_takeoff.design.pack import engine_positions, pack
 
 NOMINAL, _ = load_scenario("nominal")
-KT = 0.514444
+KT = 1852.0 / 3600.0  # m/s per knot, exactly
 
 
 def _rolling(sc, V=60.0, **d_over):

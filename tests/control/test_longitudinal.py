@@ -3,28 +3,16 @@
 import numpy as np
 import pytest
 
-from helpers import scenario
+from helpers import LONGITUDINAL_CASES, scenario
 from rlv_takeoff import load_scenario, simulate
-
-CASES = [
-    "nominal",
-    "lift-10",
-    "lift+10",
-    "drag-10",
-    "drag+10",
-    "pitch-moment-20",
-    "pitch-moment+20",
-    "ground-effect-mpc",
-    "ground-effect-impc",
-]
 
 
 @pytest.fixture(scope="module")
 def runs():
-    return {name: simulate(name) for name in CASES}
+    return {name: simulate(name) for name in LONGITUDINAL_CASES}
 
 
-@pytest.mark.parametrize("name", CASES)
+@pytest.mark.parametrize("name", LONGITUDINAL_CASES)
 def test_every_longitudinal_case_reaches_the_safe_altitude(runs, name):
     m = runs[name].metrics
     assert m["success"], m["failure_reason"]

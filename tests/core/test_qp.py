@@ -3,24 +3,12 @@ never leaves its bounds: on random box-and-rate problems and on the pitch MPC's 
 
 import numpy as np
 import pytest
-import quadprog
 
+from helpers import box_and_rate_rows, quadprog_solution
 from rlv_takeoff.core.gnc import qp
 from rlv_takeoff.design.gains import mpc_hessian
 
 TOL = 1e-12
-
-
-def _rows(n):
-    """A of the box-and-rate rows: d_k, then d_k - d_(k-1)."""
-    eye = np.eye(n)
-    return np.vstack([eye, eye[1:] - eye[:-1]])
-
-
-def _quadprog(P, q, lo, hi):
-    A = _rows(P.shape[0])
-    C = np.vstack([A, -A]).T  # quadprog: C' x >= b
-    return quadprog.solve_qp(P, -q, C, np.concatenate([lo, -hi]))[0]
 
 
 def _ours(P, q, lo, hi, ws=None):
@@ -36,9 +24,9 @@ def _ours(P, q, lo, hi, ws=None):
 def _check(P, q, lo, hi, ws=None):
     status, d, ws = _ours(P, q, lo, hi, ws)
     assert status == qp.OPTIMAL
-    A = _rows(P.shape[0])
+    A = box_and_rate_rows(P.shape[0])
     assert np.all(A @ d <= hi + 1e-10) and np.all(A @ d >= lo - 1e-10)
-    np.testing.assert_allclose(d, _quadprog(P, q, lo, hi), rtol=0, atol=1e-9)
+    np.testing.assert_allclose(d, quadprog_solution(P, q, lo, hi), rtol=0, atol=1e-9)
     return ws
 
 

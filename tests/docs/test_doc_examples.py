@@ -21,6 +21,8 @@ import pytest
 
 from rlv_takeoff.config import load_scenario
 
+pytestmark = pytest.mark.compiled  # the examples fly
+
 ROOT = Path(__file__).parents[2]
 DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 FENCE = re.compile(r"^```(\w*)\n(.*?)^```", re.S | re.M)

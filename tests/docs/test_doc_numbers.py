@@ -28,6 +28,8 @@ from rlv_takeoff.studies.campaign import load_spec
 from rlv_takeoff.studies.campaign.spec import resolve
 from rlv_takeoff.studies.envelope import DEFAULT_POINTS, ROWS, TIME_LIMIT_S
 
+pytestmark = pytest.mark.compiled  # each number is measured from a run
+
 ROOT = Path(__file__).parents[2]
 NUMBER = re.compile(r"[−-]?[\d,]*\.?\d+")
 

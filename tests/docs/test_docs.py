@@ -4,6 +4,7 @@ import json
 import re
 from pathlib import Path
 
+import pytest
 from pydantic import BaseModel
 from typer.testing import CliRunner
 
@@ -30,6 +31,7 @@ def test_every_scenario_key_is_documented():
             assert f"[{section[:-1]}]" in text, section
 
 
+@pytest.mark.compiled
 def test_the_example_scenario_takes_off(tmp_path):
     example = re.search(r"```toml\n(.*?)```", DOC.read_text(), re.S).group(1)
     (tmp_path / "my-case.toml").write_text(example)

@@ -9,11 +9,13 @@ import pytest
 import tomli_w
 from typer.testing import CliRunner
 
+from helpers import packed_bytes
 from rlv_takeoff import simulate
 from rlv_takeoff.cli.main import app
 from rlv_takeoff.config import ConfigError, builtin_names, load_scenario
 from rlv_takeoff.design.nominal import design_nominal, nose_lift_authority_speed
-from rlv_takeoff.design.pack import pack
+
+pytestmark = pytest.mark.compiled  # the configuration is checked by what it flies
 
 runner = CliRunner()
 
@@ -99,13 +101,6 @@ def test_version():
     assert result.exit_code == 0 and "rlv-takeoff" in result.output
 
 
-def _packed(sc, vehicle):
-    """The bytes of every array the run of ``sc`` gets (with its nominal if closed loop)."""
-    nominal = design_nominal(sc, vehicle) if sc.control.mode == "closed-loop" else None
-    packed = pack(sc, vehicle, nominal=nominal)
-    return [a.tobytes() for a in (packed.p, packed.tab, packed.x0, packed.d0)]
-
-
 def _show_config(args, path):
     """``rlv-takeoff show-config ARGS > path``."""
     result = runner.invoke(app, ["show-config", *args])
@@ -120,7 +115,7 @@ def test_show_config_output_packs_the_same_from_another_folder(name, tmp_path, m
     monkeypatch.chdir(tmp_path / "a")
     _show_config([name], Path("shown.toml"))
     monkeypatch.chdir(tmp_path / "b")
-    assert _packed(*load_scenario("../a/shown.toml")) == _packed(*load_scenario(name))
+    assert packed_bytes(*load_scenario("../a/shown.toml")) == packed_bytes(*load_scenario(name))
 
 
 def test_show_config_fills_every_default_and_shows_derived_values_as_comments():
@@ -206,7 +201,7 @@ def test_every_vehicle_key_and_scenario_keys_edited_in_show_config_equal_set(tmp
     packed arrays, bit for bit), and each edit changes the run (the test cannot pass by a key
     that does nothing)."""
     text = runner.invoke(app, ["show-config", "nominal"]).stdout
-    base = _packed(*load_scenario("nominal"))
+    base = packed_bytes(*load_scenario("nominal"))
     vehicle = load_scenario("nominal")[1].model_dump(mode="json")
     edits = []
     for key, value in _leaves(vehicle, "vehicle."):
@@ -225,8 +220,8 @@ def test_every_vehicle_key_and_scenario_keys_edited_in_show_config_equal_set(tmp
     assert len(edits) > 70
     unchanged = []
     for key, value in edits:
-        by_set = _packed(*load_scenario("nominal", {key: value}))
-        by_file = _packed(*load_scenario(_edited(text, key, value, tmp_path / "edited.toml")))
+        by_set = packed_bytes(*load_scenario("nominal", {key: value}))
+        by_file = packed_bytes(*load_scenario(_edited(text, key, value, tmp_path / "edited.toml")))
         assert by_file == by_set, key
         if by_set == base:
             unchanged.append(key)
@@ -246,7 +241,7 @@ def test_show_config_embeds_a_relative_vehicle_file(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path / "c")
     sc, vehicle = load_scenario("../b/shown.toml")
     assert vehicle.mass.m_kg == 195000.0 and vehicle.propulsion.T_max_N == 1.05e6
-    assert _packed(sc, vehicle) == _packed(*load_scenario("../a/sc.toml", thrust))
+    assert packed_bytes(sc, vehicle) == packed_bytes(*load_scenario("../a/sc.toml", thrust))
 
 
 @pytest.mark.parametrize("name", ["nominal", "crosswind", "open-loop-takeoff"])

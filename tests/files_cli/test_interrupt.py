@@ -11,8 +11,11 @@ import pytest
 from typer.testing import CliRunner
 
 import rlv_takeoff.cli.main as cli
+from helpers import as_a_shell_starts_it
 from rlv_takeoff.core import entry as kernel
 from rlv_takeoff.studies.campaign import runner
+
+pytestmark = pytest.mark.compiled  # Ctrl-C while the core flies, in a child process
 
 # the loop announces itself on stderr when it is called (after a compilation, if the cache is
 # cold), so that the signal comes while it flies: about 0.8 s at dt = 1 ms
@@ -48,6 +51,7 @@ def interrupted_while_flying(code: str, *args: str, cwd: Path) -> tuple[int, str
         text=True,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
+        preexec_fn=as_a_shell_starts_it,
     )
     assert process.stderr is not None
     for line in process.stderr:

@@ -12,6 +12,8 @@ from helpers import scenario
 from rlv_takeoff import load_scenario as rt_load
 from rlv_takeoff import simulate
 
+pytestmark = pytest.mark.compiled  # runs that end in failure, flown
+
 
 def test_non_finite_state_stops_the_run_and_keeps_the_record():
     """A feather-light inertia makes the aerodynamic damping unstable for RK4 at 0.01 s."""

@@ -8,6 +8,7 @@ import time
 from pathlib import Path
 
 import rlv_takeoff as rt
+from helpers import as_a_shell_starts_it
 
 SCRIPT = Path(sys.executable).parent / "rlv-takeoff"
 HEAVY = ("numpy", "numba", "pandas", "pydantic", "typer", "matplotlib")
@@ -43,6 +44,7 @@ def test_ctrl_c_while_importing_is_one_line_and_exit_130(tmp_path):
                 text=True,
                 stdout=subprocess.DEVNULL,
                 stderr=subprocess.PIPE,
+                preexec_fn=as_a_shell_starts_it,
             )
             time.sleep(delay)
             process.send_signal(signal.SIGINT)

@@ -18,10 +18,14 @@ import psutil
 import pytest
 from typer.testing import CliRunner
 
-from rlv_takeoff import load_results, simulate
+from helpers import as_a_shell_starts_it
+from rlv_takeoff import (
+    load_results,
+    run_campaign,  # the public one: the campaign and its report
+    simulate,
+)
 from rlv_takeoff.cli.main import app
 from rlv_takeoff.core._jit import CACHE_DIR, core_digest
-from rlv_takeoff import run_campaign  # the public one: the campaign and its report
 from rlv_takeoff.studies.campaign import execute, read_table
 from rlv_takeoff.studies.campaign.execute import Job, run_case
 from rlv_takeoff.studies.campaign.runner import unfinished
@@ -128,6 +132,7 @@ def _start(spec: Path, out: Path, *options: str) -> subprocess.Popen:
         ],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
+        preexec_fn=as_a_shell_starts_it,
         text=True,
     )
 
