@@ -140,3 +140,20 @@ def test_an_upward_import_and_a_circle_are_found(tmp_path):
     assert circles(edges) == [
         ["rlv_takeoff.views.page", "rlv_takeoff.studies.study", "rlv_takeoff.views.page"]
     ]
+
+
+def test_the_top_level_holds_the_packages_and_at_most_three_modules():
+    modules = sorted(p.name for p in SRC.glob("*.py"))
+    assert len(modules) <= 3, modules
+    assert {p.name for p in SRC.iterdir() if p.is_dir() and (p / "__init__.py").exists()} == {
+        unit.split(".")[0] for unit in FLOORS if not unit.startswith("_")
+    }
+
+
+def test_no_source_file_has_more_than_600_lines():
+    long = {
+        str(p.relative_to(SRC)): n
+        for p in SRC.rglob("*.py")
+        if (n := len(p.read_text().splitlines())) > 600
+    }
+    assert not long, f"a file this long has two jobs: {long}"
