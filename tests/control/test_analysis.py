@@ -4,12 +4,12 @@ as an LTI system, the closed loops, the registry of laws and the command."""
 import json
 import math
 
+import control as ct
 import numpy as np
 import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
-import control as ct
 import rlv_takeoff as rt
 from rlv_takeoff.analysis import lti as laws
 from rlv_takeoff.cli.main import app

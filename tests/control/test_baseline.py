@@ -4,10 +4,10 @@ wind up, a step of the command moves the angle its way, and every law flies the 
 
 import math
 
+import control as ct
 import numpy as np
 import pytest
 
-import control as ct
 import rlv_takeoff as rt
 from rlv_takeoff.config import load_scenario, override
 from rlv_takeoff.core import layout as lay

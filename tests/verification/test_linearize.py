@@ -2,10 +2,10 @@
 model and python-control's own linearisation, the points of an array of times, the signs of
 docs/model.md, a what-if truth."""
 
+import control as ct
 import numpy as np
 import pytest
 
-import control as ct
 import rlv_takeoff as rt
 from rlv_takeoff.core import layout as lay
 from rlv_takeoff.core.plant.eom import derivatives
