@@ -3,6 +3,8 @@ core law code is registered once, accepted by name by the scenario and nothing e
 as its code, dispatched by the compiled core (flown), and has an LTI form where it has gains;
 a code the core does not wire ends the run with status ``unknown_law``."""
 
+import subprocess
+import sys
 import typing
 
 import numpy as np
@@ -157,3 +159,15 @@ def test_the_nominal_design_names_an_unwired_code(monkeypatch):
     scenario, vehicle = load_scenario("nominal")
     with pytest.raises(nominal.DesignError, match=FAILURES["unknown_law"].split(" (")[0]):
         nominal.design_nominal(*validate_scenario(scenario, vehicle))
+
+
+def test_packing_a_run_imports_python_control_only_to_design_gains():
+    code = (
+        "import sys\n"
+        "from rlv_takeoff.design import controllers, pack\n"
+        "assert 'control' not in sys.modules, 'imported with the registry'\n"
+        "controllers.forms.mpc  # the forms are there, python-control is not yet\n"
+        "assert 'control' not in sys.modules\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr

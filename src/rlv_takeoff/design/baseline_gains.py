@@ -12,7 +12,6 @@ import math
 from collections.abc import Callable
 from typing import Any, Protocol
 
-import control as ct
 import numpy as np
 
 from rlv_takeoff.config import Scenario, Vehicle
@@ -67,6 +66,8 @@ def pitch_lqr(G) -> np.ndarray:
     """K = lqr(A, B, Q, R) of ``pitch_model`` with Bryson's weights (PITCH_MAX)."""
     A, B = pitch_model(G)
     Q = np.diag(1.0 / np.square(PITCH_MAX))
+    import control as ct  # on use: python-control takes 1 s to import
+
     return ct.lqr(A, B, Q, np.array([[1.0 / PITCH_INPUT_MAX**2]]))[0][0]
 
 
@@ -86,6 +87,8 @@ def pitch_pid(G) -> np.ndarray:
     """[k_p, k_d, k_i] of u = -K z on ``pitch_pid_model``, the poles placed at ``pid_poles``
     (Ackermann's formula: one input, three states)."""
     A, B = pitch_pid_model(G)
+    import control as ct
+
     return np.asarray(ct.place(A, B, pid_poles()))[0]
 
 
@@ -117,6 +120,8 @@ def lateral_lqr(G, vehicle: Vehicle) -> np.ndarray:
     A, B, a_max = lateral_model(G, vehicle)
     z_max = LATERAL_MAX if A.shape[0] == 4 else (LATERAL_MAX[0], LATERAL_MAX[3])
     Q = np.diag(1.0 / np.square(z_max))
+    import control as ct
+
     return np.asarray(ct.lqr(A, B, Q, np.diag(1.0 / np.square(a_max)))[0]).ravel()
 
 

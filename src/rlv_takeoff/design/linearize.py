@@ -19,7 +19,6 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-import control as ct
 import numpy as np
 
 from rlv_takeoff.config import override, validate_scenario
@@ -362,6 +361,8 @@ def linearized(
     ``plane``'s coordinates, as ``control.StateSpace`` with named signals (SI units, radians),
     each with its point; ``overrides`` (dotted keys) change the model there (a what-if
     truth at the run's own operating point)."""
+    import control as ct  # on use: python-control takes 1 s to import
+
     out = []
     for op in operating_points(result, times, plane, overrides):
         name = f"{plane}_t{op.t:.2f}".replace(".", "_")

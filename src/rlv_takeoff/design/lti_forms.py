@@ -11,7 +11,6 @@ from __future__ import annotations
 import math
 from typing import Any
 
-import control as ct
 import numpy as np
 
 from rlv_takeoff.core import layout as lay
@@ -24,6 +23,8 @@ Par, S, A = lay.Par, lay.State, lay.Aux
 
 
 def _static(gains: np.ndarray, inputs: list[str], outputs: list[str], name: str) -> Any:
+    import control as ct  # on use: python-control takes 1 s to import
+
     return ct.ss([], [], [], gains, inputs=inputs, outputs=outputs, name=name)
 
 
@@ -123,6 +124,8 @@ def pid(op: RunPoint) -> Any:
     """Pitch PID: delta_e_cmd = delta_ff - k_1 e - k_2 e' + I, I' = -k_3 e (e = alpha -
     alpha_cmd); its one state is the integral term."""
     k1, k2, k3 = scheduled_gains(op, "pitch", "pid", 3)
+    import control as ct
+
     return ct.ss(
         [[0.0]],
         [[k3, -k3, 0.0]],
@@ -230,6 +233,8 @@ def lateral_pid(op: RunPoint) -> Any:
     C = _lateral_commands(op, per_integral, ["integral"])[0][:, :1]
     B = np.zeros((1, len(names)))
     B[0, 0], B[0, 1] = ki, -ki  # I' = k_i (beta_cmd - y)
+    import control as ct
+
     return ct.ss(
         [[0.0]], B, C, D, inputs=names, outputs=commands, states=["integral"], name="lateral_pid"
     )
