@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from functools import cache
 from importlib import import_module
 from pathlib import Path
-from typing import Protocol
+from typing import Any, Protocol
 
 from rlv_takeoff.studies.progress import Progress
 
@@ -91,15 +91,22 @@ class Entry:
             self.run(out, plan, progress)
 
 
+def declared(package: str, name: str) -> list[Any]:
+    """What the modules (and subpackages) of ``package`` declare as ``name``, each imported;
+    those that declare none are left out. The registries of the studies and of their report
+    sections (``views.sections``) are found this way."""
+    path = import_module(package).__path__
+    found = (
+        getattr(import_module(f"{package}.{m.name}"), name, None)
+        for m in pkgutil.iter_modules(path)
+    )
+    return [value for value in found if value is not None]
+
+
 @cache
 def studies() -> tuple[Study, ...]:
     """Every study of this package, in ``order``: each module or subpackage's ``STUDY``."""
-    found = []
-    for module in pkgutil.iter_modules(__path__):
-        study = getattr(import_module(f"{__name__}.{module.name}"), "STUDY", None)
-        if study is not None:
-            found.append(study)
-    return tuple(sorted(found, key=lambda s: s.order))
+    return tuple(sorted(declared(__name__, "STUDY"), key=lambda s: s.order))
 
 
 def kinds() -> tuple[str, ...]:

@@ -4,12 +4,12 @@ each study's in the studies' order, and ``reproduce`` lets each draw into its fo
 
 from __future__ import annotations
 
-import pkgutil
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
-from importlib import import_module
 from pathlib import Path
+
+from rlv_takeoff.studies import declared
 
 
 @dataclass(frozen=True)
@@ -28,12 +28,7 @@ class Section:
 @cache
 def sections() -> dict[str, Section]:
     """Every section of this package, by the name of its study."""
-    found: dict[str, Section] = {}
-    for module in pkgutil.iter_modules(__path__):
-        section = getattr(import_module(f"{__name__}.{module.name}"), "SECTION", None)
-        if section is not None:
-            found[section.study] = section
-    return found
+    return {section.study: section for section in declared(__name__, "SECTION")}
 
 
 def draw(study: str, folder: Path) -> None:
