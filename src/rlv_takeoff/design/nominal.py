@@ -7,6 +7,8 @@ from __future__ import annotations
 import hashlib
 import json
 from collections import OrderedDict
+from collections.abc import Callable
+from typing import TypeVar
 
 import numpy as np
 
@@ -111,22 +113,35 @@ def design_key(scenario: Scenario, vehicle: Vehicle) -> str:
 
 _DESIGNS: OrderedDict[str, Nominal | DesignError] = OrderedDict()
 DESIGN_CACHE_SIZE = 32
+T = TypeVar("T")
+
+
+def kept(store: OrderedDict[str, T], key: str, make: Callable[[], T]) -> T:
+    """``store[key]``, made by ``make`` the first time it is asked for: the designs of a process
+    (``store`` keeps the ``DESIGN_CACHE_SIZE`` used last)."""
+    if key not in store:
+        store[key] = make()
+        if len(store) > DESIGN_CACHE_SIZE:
+            store.popitem(last=False)
+    store.move_to_end(key)
+    return store[key]
+
+
+def _design_or_error(scenario: Scenario, vehicle: Vehicle) -> Nominal | DesignError:
+    """``design_nominal``, or the ``DesignError`` it raised (a failed design is kept too)."""
+    try:
+        return design_nominal(scenario, vehicle)
+    except DesignError as exc:
+        return exc
 
 
 def cached_design(scenario: Scenario, vehicle: Vehicle) -> Nominal:
     """``design_nominal``, made once per design-relevant configuration in this process and
     reused: a study that disperses only what the controllers do not know (uncertainty, wind,
     ground effect) pays for one design. A design that failed fails again from the cache."""
-    key = design_key(scenario, vehicle)
-    if key not in _DESIGNS:
-        try:
-            _DESIGNS[key] = design_nominal(scenario, vehicle)
-        except DesignError as exc:
-            _DESIGNS[key] = exc
-        if len(_DESIGNS) > DESIGN_CACHE_SIZE:
-            _DESIGNS.popitem(last=False)
-    _DESIGNS.move_to_end(key)
-    design = _DESIGNS[key]
+    design = kept(
+        _DESIGNS, design_key(scenario, vehicle), lambda: _design_or_error(scenario, vehicle)
+    )
     if isinstance(design, DesignError):
         raise DesignError(str(design))
     return design

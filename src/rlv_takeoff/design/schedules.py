@@ -21,7 +21,7 @@ from rlv_takeoff.core import layout as lay
 from rlv_takeoff.design.baseline_gains import Tables
 from rlv_takeoff.design.controllers import flown
 from rlv_takeoff.design.linearize import linearized
-from rlv_takeoff.design.nominal import DESIGN_CACHE_SIZE, design_key, design_scenario
+from rlv_takeoff.design.nominal import design_key, design_scenario, kept
 from rlv_takeoff.design.point import Linearized, RunLike
 from rlv_takeoff.design.trajectory import Nominal, Schedules
 
@@ -88,10 +88,8 @@ _SCHEDULES: OrderedDict[str, Schedules] = OrderedDict()
 def cached_schedules(scenario: Scenario, vehicle: Vehicle, nominal: Nominal, fly: Fly) -> Schedules:
     """``design_schedules``, made once per nominal design (its key covers the control
     settings) in this process and reused."""
-    key = design_key(scenario, vehicle)
-    if key not in _SCHEDULES:
-        _SCHEDULES[key] = design_schedules(scenario, vehicle, nominal, fly)
-        if len(_SCHEDULES) > DESIGN_CACHE_SIZE:
-            _SCHEDULES.popitem(last=False)
-    _SCHEDULES.move_to_end(key)
-    return _SCHEDULES[key]
+    return kept(
+        _SCHEDULES,
+        design_key(scenario, vehicle),
+        lambda: design_schedules(scenario, vehicle, nominal, fly),
+    )
