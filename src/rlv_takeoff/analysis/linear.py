@@ -29,6 +29,16 @@ def as_result(source: Result | Scenario | str, overrides: Mapping[str, Any] | No
     return simulate(scenario, vehicle)
 
 
+def _run(
+    source: Result | Scenario | str, overrides: Mapping[str, Any] | None
+) -> tuple[Result, Mapping[str, Any] | None]:
+    """(the run, the overrides of the model at its points): a scenario is flown with
+    ``overrides``; a ``Result``'s own run is kept and the overrides change the model there."""
+    if isinstance(source, Result):
+        return source, overrides
+    return as_result(source, overrides), None
+
+
 def with_point(pair: Linearized) -> Any:
     """The system of ``pair`` with its point as its ``point`` attribute: the public functions'
     documented form (an attribute python-control does not carry through an operation, so
@@ -52,8 +62,7 @@ def linearize(
     first, with ``overrides`` (dotted keys as ``--set``); for a ``Result`` the overrides change
     the model at the run's own operating point (a what-if truth, e.g.
     ``{"uncertainty.pitch_moment": 0.35}``)."""
-    result = as_result(source, None if isinstance(source, Result) else overrides)
-    model_overrides = overrides if isinstance(source, Result) else None
+    result, model_overrides = _run(source, overrides)
     times = np.atleast_1d(np.asarray(t, dtype=float))
     systems = [with_point(pair) for pair in linearized(result, times, plane, model_overrides)]
     return systems[0] if np.ndim(t) == 0 else systems
@@ -70,8 +79,7 @@ def iosystem(
     ``control.NonlinearIOSystem`` (its update function is the plane-coordinate derivative that
     ``linearize`` differentiates), so that ``control.linearize(io, io.point.z0, io.point.v0)``
     can be compared. Arguments as ``linearize``."""
-    result = as_result(source, None if isinstance(source, Result) else overrides)
-    model_overrides = overrides if isinstance(source, Result) else None
+    result, model_overrides = _run(source, overrides)
     op = operating_points(result, np.array([t]), plane, model_overrides)[0]
 
     def update(_t: float, z: np.ndarray, v: np.ndarray, _params: Any) -> np.ndarray:
