@@ -8,7 +8,6 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-import control as ct
 import numpy as np
 
 from rlv_takeoff.config import Scenario, load_scenario, override
@@ -87,6 +86,8 @@ def iosystem(
 
     def output(_t: float, z: np.ndarray, v: np.ndarray, _params: Any) -> np.ndarray:
         return evaluate(op, np.asarray(z, float), np.atleast_1d(np.asarray(v, float)))[1]
+
+    import control as ct  # on use: python-control takes 1 s to import
 
     sys = ct.nlsys(update, output, **named(op, f"{plane}_nl_t{op.t:.2f}".replace(".", "_")))
     return with_point(Linearized(sys, op))

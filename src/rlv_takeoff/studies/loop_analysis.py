@@ -12,7 +12,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import control as ct
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
@@ -65,6 +64,8 @@ class Loops:
     def closed(self, held: bool = False) -> Any:
         """The closed loop from the law's references to the plant's outputs (``held``: with
         the outer loops' states held)."""
+        import control as ct  # on use: python-control takes 1 s to import
+
         plant = self.held if held else self.plant
         return ct.feedback(plant, self.feedback, sign=1) * self.reference
 
@@ -72,6 +73,8 @@ class Loops:
 def delay(period_s: float, channels: list[str]) -> Any:
     """A Padé approximation (order ``PADE_ORDER``) of a delay of ``period_s`` on each channel
     (the command computed at a tick acts up to one control period later)."""
+    import control as ct
+
     num, den = ct.pade(period_s, PADE_ORDER)
     one = ct.tf2ss(ct.tf(num, den))
     return ct.append(*[one] * len(channels)) if len(channels) > 1 else one
@@ -81,6 +84,8 @@ def broken_at(plant: Any, feedback: Any, i: int) -> Any:
     """The loop gain (negative feedback) of the law ``feedback`` on ``plant`` broken at
     command i, the other commands' loops closed: L_i = -K_i S_i with S_i the plant from
     command i to the outputs while the other rows of K act."""
+    import control as ct
+
     others = np.ones(feedback.noutputs)
     others[i] = 0.0
     closed = ct.feedback(plant, ct.ss([], [], [], np.diag(others)) * feedback, sign=1)
@@ -89,6 +94,8 @@ def broken_at(plant: Any, feedback: Any, i: int) -> Any:
 
 def holding(G: Any, names: tuple[str, ...]) -> Any:
     """``G`` with the states ``names`` held at the point (their rows and columns removed)."""
+    import control as ct
+
     keep = [k for k, name in enumerate(G.state_labels) if name not in names]
     return ct.ss(
         G.A[np.ix_(keep, keep)],
@@ -125,6 +132,8 @@ def margins(L: Any) -> dict[str, Any]:
     falls by that factor), GM_upper the smallest above 1; PM the phase margin of the
     crossing nearest to -180 deg (signed), DM the smallest delay margin (PM mod 360) /
     omega_gc."""
+    import control as ct
+
     with np.errstate(invalid="ignore"):  # a loop with integrators is infinite at omega = 0
         gm, pm, _, w_pc, w_gc, _ = ct.stability_margins(L, returnall=True)
     gm, w_pc, pm, w_gc = (np.atleast_1d(np.asarray(v, float)) for v in (gm, w_pc, pm, w_gc))
@@ -267,6 +276,8 @@ def bode_figure(points: dict[str, list[Loops]]) -> Figure:
 
 def step_figure(points: dict[str, list[Loops]]) -> Figure:
     """Step responses of each law's closed loop (reference -> the output it controls)."""
+    import control as ct
+
     controllers = sorted({lp.controller for lps in points.values() for lp in lps})
     fig = Figure(figsize=(5.0 * len(controllers), 4.0))
     axes = fig.subplots(1, len(controllers), squeeze=False)[0]
@@ -320,6 +331,8 @@ class Analysis:
 
 
 def _step_summary(loop: Loops) -> dict[str, float]:
+    import control as ct
+
     _, _, closed = step_of(loop)
     info = ct.step_info(closed, T=np.linspace(0.0, STEP_S, 2001))
     return {key: float(info[key]) for key in ("RiseTime", "SettlingTime", "Overshoot", "Peak")}
