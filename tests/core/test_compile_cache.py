@@ -30,9 +30,9 @@ def test_importing_the_core_leaves_numbas_cache_dir_to_the_process():
         "import numba\n"
         "numba.config.CACHE_DIR = '/elsewhere'\n"
         "from rlv_takeoff.core._jit import CACHE_DIR\n"
-        "from rlv_takeoff.core.sim.loop import fly\n"
+        "from rlv_takeoff.core.sim.loop import advance\n"
         "assert numba.config.CACHE_DIR == '/elsewhere', numba.config.CACHE_DIR\n"
-        "where = getattr(getattr(fly, '_cache', None), '_cache_path', None)\n"  # numba's own
+        "where = getattr(getattr(advance, '_cache', None), '_cache_path', None)\n"  # numba's own
         "assert where is None or where.startswith(CACHE_DIR), (where, CACHE_DIR)\n"
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)

@@ -81,9 +81,10 @@ def _caching_here() -> Iterator[None]:
         numba.config.CACHE_DIR = before
 
 
-def _compiler(**options: Any) -> Callable[[Callable[..., Any]], Any]:
-    """A decorator: numba.njit with the core's options, cached in ``CACHE_DIR``."""
-    decorate = numba.njit(cache=True, nogil=True, error_model="numpy", **options)
+def _compiler(*signature: Any, **options: Any) -> Callable[[Callable[..., Any]], Any]:
+    """A decorator: numba.njit with the core's options, cached in ``CACHE_DIR`` (compiled at
+    once for ``signature`` alone if one is given)."""
+    decorate = numba.njit(*signature, cache=True, nogil=True, error_model="numpy", **options)
 
     def compiled(function: Callable[..., Any]) -> Any:
         with _caching_here():
@@ -99,3 +100,8 @@ njit_inline = _compiler(inline="always")
 # for the QP's dot products and triangular solves only: they may be summed in any order, so
 # they vectorise; the QP's optimum is to 1e-9 (its tests), not to the bit
 njit_reassoc = _compiler(fastmath={"reassoc", "contract"})
+
+
+def njit_signature(signature: Any) -> Callable[[Callable[..., Any]], Any]:
+    """The core's njit compiled at once for ``signature`` alone (a user law's, ``gnc.user``)."""
+    return _compiler(signature)

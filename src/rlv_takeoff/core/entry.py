@@ -1,6 +1,7 @@
-"""The boundary to the compiled loop: allocate the recorder, make the call, trim the arrays;
-say so when the loop is about to be compiled (a first run after a change of the core); and a
-Ctrl-C during a compiled call is a KeyboardInterrupt again."""
+"""The boundary to the compiled loop: compile it once for the user-law signature, allocate a
+run's state and recorder, make the call, trim the arrays; say so when the loop is about to be
+compiled (a first run after a change of the core); a user law's exception is the run's end,
+and a Ctrl-C during a compiled call is a KeyboardInterrupt again."""
 
 from __future__ import annotations
 
@@ -8,16 +9,21 @@ import contextlib
 import functools
 import shutil
 import sys
+import warnings
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Protocol
+from typing import Any, Protocol
 
 import numba
 import numpy as np
+from numba import types
+from numba.core.errors import NumbaExperimentalFeatureWarning
 
 from rlv_takeoff.core import layout as lay
 from rlv_takeoff.core._jit import CACHE_DIR, CACHE_FALLBACK
-from rlv_takeoff.core.sim.loop import fly
+from rlv_takeoff.core.gnc.user import LAW, no_law
+from rlv_takeoff.core.layout.user import N_RUN, Run, Seg
+from rlv_takeoff.core.sim.loop import advance, advance_many, segments, start
 
 # how long the first compilation takes: 94 s by `make bench` on the project's 2-core machine
 COMPILE_TIME = "about 1.5 min on 2 cores"
@@ -43,7 +49,7 @@ def _cached_loop() -> bool:
     """Whether this checkout's cache folder holds the compiled loop for this Python (numba
     names its index file after the module and the function)."""
     tag = f"py{sys.version_info.major}{sys.version_info.minor}.nbi"
-    return any(Path(CACHE_DIR).rglob(f"loop.fly-*.{tag}"))
+    return any(Path(CACHE_DIR).rglob(f"loop.advance-*.{tag}"))
 
 
 def remove_caches() -> list[Path]:
@@ -86,23 +92,129 @@ def announce_compilation() -> None:
         )
 
 
-@interruptible()
-def run_packed(packed: Packed) -> tuple[np.ndarray, np.ndarray, int, np.ndarray]:
-    """Fly ``packed`` (``design.pack``): (log rows in SI and radians, event rows, status code,
-    a ``layout.Status``, the running statistics of every row, ``layout.Stat``). The recorder
-    holds a row per logged step plus room for the events; a run that fills it is flown again
-    with twice the room, up to ``EVENTS_MAX`` events (the same run: it is deterministic)."""
+_F, _I = types.float64, types.int64
+_V, _VI, _M, _MI, _B = _F[::1], _I[::1], _F[:, ::1], _I[:, ::1], _F[:, :, ::1]
+# the one signature each entry is compiled for: any user law of ``LAW``'s signature is then an
+# argument, not a new specialisation of the loop
+_SIGNATURES = (
+    (start, _I(_V, _VI, _V, _V, _V, _VI, _M, _M, LAW, LAW, _V)),
+    (advance, _I(_V, _VI, _V, _V, _M, _M, LAW, LAW, _V, _I)),
+)
+_BATCH_SIGNATURE = _VI(_M, _MI, _M, _M, _B, _B, LAW, LAW, _M, _I)
+NO_COMMANDS = np.full(lay.N_U, np.nan)  # every command the laws' own
+NO_LAWS = (no_law, no_law)
+
+
+def _compiled(kernel: numba.core.dispatcher.Dispatcher, signature: types.Type) -> None:
+    """``kernel`` compiled (or loaded from the cache) for ``signature`` alone, and no other:
+    a user law is then converted to the signature's function type, never compiled in."""
+    if numba.config.DISABLE_JIT or kernel.signatures:
+        return
     announce_compilation()
-    n_steps = int(packed.p[lay.Par.t_end] / packed.p[lay.Par.dt] + 0.5)
-    every = int(packed.p[lay.Par.log_every])
-    rows = (n_steps // every if every > 0 else 0) + 2
+    with warnings.catch_warnings():  # the first-class function type is "experimental"
+        warnings.simplefilter("ignore", NumbaExperimentalFeatureWarning)
+        kernel.compile(signature.args)
+    kernel.disable_compile()
+
+
+def kernels() -> tuple[numba.core.dispatcher.Dispatcher, numba.core.dispatcher.Dispatcher]:
+    """(``loop.start``, ``loop.advance``), compiled for the user-law signature."""
+    for kernel, signature in _SIGNATURES:
+        _compiled(kernel, signature)
+    return start, advance
+
+
+def batch_kernel() -> numba.core.dispatcher.Dispatcher:
+    """``loop.advance_many``, compiled for the user-law signature (on first use: the vector
+    environments alone need it)."""
+    kernels()
+    _compiled(advance_many, _BATCH_SIGNATURE)
+    return advance_many
+
+
+@functools.lru_cache(maxsize=32)
+def _bound(kernel: Any, pitch: Any, lateral: Any) -> Any:
+    """``kernel`` (``advance`` or ``advance_many``) with the laws bound in, compiled on its
+    first call: a function passed at each call costs numba ~30-80 us to type, where the
+    arrays alone cost ~1 us (``stepper``)."""
+
+    @numba.njit(nogil=True)
+    def bound(m, k, p, tab, log, events, commands, stop):  # type: ignore[no-untyped-def]
+        return kernel(m, k, p, tab, log, events, pitch, lateral, commands, stop)
+
+    return bound
+
+
+def stepper(laws: tuple[object, object] = NO_LAWS) -> Any:
+    """``loop.advance`` with the user ``laws`` bound in, for a run flown a tick a call:
+    (m, k, p, tab, log, events, commands, i_stop) -> status. Its first call compiles the
+    binding (about 3 s; once per process and pair of laws)."""
+    return _bound(kernels()[1], *laws)
+
+
+def batch_stepper(laws: tuple[object, object] = NO_LAWS) -> Any:
+    """``loop.advance_many`` with the user ``laws`` bound in (``stepper``): (m, k, p, tab,
+    log, events, commands, n_ticks) -> statuses."""
+    return _bound(batch_kernel(), *laws)
+
+
+def state_size(p: np.ndarray) -> tuple[int, int]:
+    """(floats, integers) of the state of a run with parameters ``p`` (``loop.segments``)."""
+    return int(segments(p)[-1]), N_RUN + lay.N_D
+
+
+def log_rows(p: np.ndarray, room: int) -> int:
+    """Rows of a recorder of a run of ``p`` with room for ``room`` events: a row per logged
+    step, the first and the last, and each event's row (up to four events a row)."""
+    n_steps = int(p[lay.Par.t_end] / p[lay.Par.dt] + 0.5)
+    every = int(p[lay.Par.log_every])
+    return (n_steps // every if every > 0 else 0) + 2 + 4 * room
+
+
+class UserLawError(Exception):
+    """A user law raised ``cause``: the run ends there (``layout.Status.user_law_error``),
+    with what it had flown (``log``, ``events``, ``stats``)."""
+
+    def __init__(
+        self, cause: BaseException, log: np.ndarray, events: np.ndarray, stats: np.ndarray
+    ) -> None:
+        super().__init__(f"{type(cause).__name__}: {cause}")
+        self.cause, self.log, self.events, self.stats = cause, log, events, stats
+
+
+@interruptible()
+def run_packed(
+    packed: Packed, laws: tuple[object, object] = NO_LAWS, user_columns: int = 0
+) -> tuple[np.ndarray, np.ndarray, int, np.ndarray]:
+    """Fly ``packed`` (``design.pack``) with the user ``laws`` (pitch, lateral: ``gnc.user``
+    signature): (log rows in SI and radians, the ``user_columns`` of the user laws after the
+    core's, event rows, status code, a ``layout.Status``, the running statistics of every row,
+    ``layout.Stat``). The recorder holds a row per logged step plus room for the events; a run
+    that fills it is flown again with twice the room, up to ``EVENTS_MAX`` events (the same
+    run: it is deterministic). A user law's exception raises ``UserLawError``."""
+    run_start, run_advance = kernels()
+    p, tab = packed.p, packed.tab
+    n_steps = int(p[lay.Par.t_end] / p[lay.Par.dt] + 0.5)
+    n_m, n_k = state_size(p)
     room = EVENTS_FIRST
     while True:
-        # event rows (each event's row, and up to four events a row) come on top of the steps
-        log = np.empty((rows + 4 * room, lay.N_L))
+        m, k = np.empty(n_m), np.empty(n_k, np.int64)
+        log = np.empty((log_rows(p, room), lay.N_L + user_columns))
         events = np.empty((room, lay.N_EV_COL))
-        stats = lay.STAT_INITIAL.copy()
-        n_log, n_ev, status = fly(packed.x0, packed.d0, packed.p, packed.tab, log, events, stats)
+        o = segments(p)
+        try:
+            status = run_start(packed.x0, packed.d0, p, tab, m, k, log, events, *laws, NO_COMMANDS)
+            if status == lay.Status.RUNNING:
+                status = run_advance(m, k, p, tab, log, events, *laws, NO_COMMANDS, n_steps)
+        except (KeyboardInterrupt, SystemError):
+            raise
+        except Exception as exc:  # a user law's: nothing else of the core raises
+            if laws is NO_LAWS:
+                raise
+            n_log, n_ev = k[Run.n_log], k[Run.n_ev]
+            stats = m[o[Seg.stats] : o[Seg.stats + 1]].copy()
+            raise UserLawError(exc, log[:n_log], events[:n_ev], stats) from exc
         if status != lay.Status.log_full or room >= EVENTS_MAX:
-            return log[:n_log], events[:n_ev], int(status), stats
+            stats = m[o[Seg.stats] : o[Seg.stats + 1]].copy()
+            return log[: k[Run.n_log]], events[: k[Run.n_ev]], int(status), stats
         room *= 2

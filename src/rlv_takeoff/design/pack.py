@@ -131,6 +131,11 @@ def _failures(s: Scenario, v: Vehicle, V_R: float) -> dict[str, float]:
     return out
 
 
+def _user_laws() -> dict[str, float]:
+    """The user laws' offsets and sizes (none yet) and their generator's seed."""
+    return {m.name: 0.0 for m in lay.Par if m.name.startswith("user_")}
+
+
 def _params(
     s: Scenario,
     v: Vehicle,
@@ -160,6 +165,7 @@ def _params(
         "zeta_V": second_order(1.0, s.guidance.speed.overshoot_pct)[1],
         "zeta_H": second_order(1.0, s.guidance.height.overshoot_pct)[1],
         **tables,
+        **_user_laws(),
     }
     missing = [m.name for m in lay.Par if m.key is None and m.name not in computed]
     if missing:  # a layout name without a value is a programming error, not a user one

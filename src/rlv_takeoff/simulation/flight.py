@@ -79,18 +79,32 @@ def simulate(scenario: Scenario | str | Path, vehicle: Vehicle | None = None) ->
         vehicle = vehicle or loaded
     scenario, vehicle = validate_scenario(scenario, vehicle)
     announce_compilation()
-    closed_loop = scenario.control.mode == "closed-loop"
     try:
         packed, nominal, schedules = prepare(scenario, vehicle)
     except DesignError as exc:
         return _design_failure(scenario, vehicle, str(exc))
     log, ev, status, stats = run_packed(packed)
+    return result_of(scenario, vehicle, packed, (log, ev, status, stats), nominal, schedules)
+
+
+def result_of(
+    scenario: Scenario,
+    vehicle: Vehicle,
+    packed: Packed,
+    flown: tuple[np.ndarray, np.ndarray, int, np.ndarray],
+    nominal: Nominal | None,
+    schedules: Schedules | None,
+) -> Result:
+    """The ``Result`` of ``packed`` (``prepare``) flown: ``flown`` is (log rows, event rows,
+    status code, running statistics) as ``core.entry.run_packed`` gives them."""
+    log, ev, status, stats = flown
     data = log * _SCALE
     columns = COLUMNS
     if packed.p[lay.Par.sens_on] == 0:
         data, columns = data[:, _TRUE_ONLY], tuple(c.name for c in _TRUE_ONLY)
     events = [_event_dict(row) for row in ev]
     status_name = lay.Status(status).name
+    closed_loop = scenario.control.mode == "closed-loop"
     metrics = takeoff_metrics(
         stats,
         events,

@@ -32,6 +32,7 @@ from rlv_takeoff.core.gnc.mpc import (
     update_K_F,
 )
 from rlv_takeoff.core.gnc.openloop import open_loop_commands
+from rlv_takeoff.core.gnc.user import user_lateral, user_pitch
 from rlv_takeoff.core.layout import (
     Aux,
     Cmd,
@@ -83,9 +84,13 @@ def known_laws(p):
         or pitch == Pitch.CMPC
         or pitch == Pitch.LQR
         or pitch == Pitch.PID
+        or pitch == Pitch.USER
     )
     return pitch_known and (
-        lateral == Lateral.MPC or lateral == Lateral.PID or lateral == Lateral.LQR
+        lateral == Lateral.MPC
+        or lateral == Lateral.PID
+        or lateral == Lateral.LQR
+        or lateral == Lateral.USER
     )
 
 
@@ -100,7 +105,7 @@ def _lateral_law(law, y_cmd, y, y_dot, x, aux, gamma_V_dot, airborne, tab, p, c)
         return lateral_pid(y_cmd, y, y_dot, x, aux, gamma_V_dot, airborne, tab, p, c)
     if law == Lateral.LQR:
         return lateral_lqr(y_cmd, y, y_dot, x, aux, gamma_V_dot, airborne, tab, p, c)
-    return 0.0, 0.0  # not a law: known_laws ends such a run at its first row
+    return 0.0, 0.0  # not a law (or the user's, called by _lateral): known_laws ends such a run
 
 
 @njit
@@ -115,7 +120,7 @@ def _pitch_law(law, alpha_cmd, x, aux, phase, M_F0, E, G, u, tab, p, c, tel, tau
     if law == Pitch.PID:
         return pitch_pid(alpha_cmd, x, aux, airborne, tab, p, c, tau)
     if law != Pitch.MPC and law != Pitch.IMPC and law != Pitch.CMPC:
-        return 0.0  # not a law: known_laws ends such a run at its first row
+        return 0.0  # not a law (or the user's, called by controller): known_laws ends such a run
     acc = mpc_acceleration(
         alpha_cmd, aux[Aux.alpha], x[State.omega_z], aux[Aux.theta_dot], tab, p, tau
     )
@@ -129,10 +134,20 @@ def _pitch_law(law, alpha_cmd, x, aux, phase, M_F0, E, G, u, tab, p, c, tel, tau
 
 
 @njit
-def _lateral(guidance_now, x, aux, decision, p, tab, c, tel, u, airborne):
-    """Lateral guidance every guidance period, the lateral law (MPC, PID or LQR) and the
-    allocation every control tick; ``decision`` is ``Disc.decision`` (a failed engine's moment
-    is known to the allocation once it is taken)."""
+def _pitch_references(alpha_cmd, throttle_cmd, tau, tab, p):
+    """(alpha_cmd, throttle_cmd, tau, alpha_nom, alpha_nom_rate, delta_e_nom) a user pitch law
+    reads: the nominal at program time tau, its alpha rate over a control period ahead."""
+    h = p[Par.control_period]
+    alpha_nom = nominal_at(tab, p, Nom.alpha, tau)
+    alpha_rate = (nominal_at(tab, p, Nom.alpha, tau + h) - alpha_nom) / h
+    return alpha_cmd, throttle_cmd, tau, alpha_nom, alpha_rate, nominal_at(tab, p, Nom.delta_e, tau)
+
+
+@njit
+def _lateral(t, guidance_now, x, aux, d, p, tab, c, tel, u, airborne, user):
+    """Lateral guidance every guidance period, the lateral law (MPC, PID, LQR or the user's)
+    and the allocation every control tick (a user law may command the surfaces itself); a
+    failed engine's moment is known to the allocation once ``Disc.decision`` is taken."""
     if guidance_now:
         lateral_pid_step(x[State.Y], x[State.v_zg], aux, p, c, tel, airborne)
     u[Cmd.beta_cmd] = c[Ctl.beta_cmd]
@@ -150,10 +165,20 @@ def _lateral(guidance_now, x, aux, decision, p, tab, c, tel, u, airborne):
         y, y_dot, y_cmd = aux[Aux.beta_g], aux[Aux.beta_g_dot], c[Ctl.beta_cmd]
     else:
         y, y_dot, y_cmd = aux[Aux.yaw], x[State.omega_y] / math.cos(aux[Aux.pitch]), 0.0
-    acc_yaw, acc_roll = _lateral_law(
-        int(p[Par.lat_ctrl]), y_cmd, y, y_dot, x, aux, gamma_V_dot, airborne, tab, p, c
-    )
-    known = _known_thrust_moment(decision, x[State.throttle], x[State.t_fail], p)
+    known = _known_thrust_moment(d[Disc.decision], x[State.throttle], x[State.t_fail], p)
+    law = int(p[Par.lat_ctrl])
+    if law == Lateral.USER:
+        channel = (y, y_dot, y_cmd, gamma_V_dot)
+        phase = d[Disc.phase]
+        surfaces, a, b, nw = user_lateral(t, x, aux, phase, channel, known, tab, p, c, tel, user)
+        if surfaces:
+            u[Cmd.delta_r_cmd], u[Cmd.delta_a_cmd], u[Cmd.delta_nw_cmd] = a, b, nw
+            return
+        acc_yaw, acc_roll = a, b
+    else:
+        acc_yaw, acc_roll = _lateral_law(
+            law, y_cmd, y, y_dot, x, aux, gamma_V_dot, airborne, tab, p, c
+        )
     (
         u[Cmd.delta_nw_cmd],
         u[Cmd.delta_r_cmd],
@@ -171,7 +196,7 @@ def _guidance_tick(tick, p):
 
 
 @njit
-def _rejected(tick, x, aux, d, p, tab, c, tel, u, mode):
+def _rejected(t, tick, x, aux, d, p, tab, c, tel, u, mode, user):
     """A rejected takeoff (FAR 25.109): engines to idle, the attitude held on the nose wheel
     (alpha commanded to the ground attitude, the elevator left where it was), and the lateral
     laws keep the vehicle on the centreline while it brakes, down to the speed where they
@@ -180,13 +205,13 @@ def _rejected(tick, x, aux, d, p, tab, c, tel, u, mode):
     u[Cmd.throttle_cmd] = p[Par.throttle_idle]
     u[Cmd.alpha_cmd] = p[Par.pitch_ground] - aux[Aux.theta]
     if mode == Mode.CLOSED_LOOP and aux[Aux.V] >= p[Par.lat_V_on]:
-        _lateral(_guidance_tick(tick, p), x, aux, d[Disc.decision], p, tab, c, tel, u, False)
+        _lateral(t, _guidance_tick(tick, p), x, aux, d, p, tab, c, tel, u, False, user)
     else:
         u[Cmd.delta_nw_cmd], u[Cmd.delta_r_cmd], u[Cmd.delta_a_cmd] = 0.0, 0.0, 0.0
 
 
 @njit
-def controller(t, tick, liftoff_now, x, aux, d, p, tab, c, tel, u):
+def controller(t, tick, liftoff_now, x, aux, d, p, tab, c, tel, u, user):
     """The control laws of one tick: open-loop schedules, the nominal program, or TLC guidance
     with MPC/IMPC (or LQR, PID) pitch and lateral MPC (or PID, LQR) control.
 
@@ -207,6 +232,9 @@ def controller(t, tick, liftoff_now, x, aux, d, p, tab, c, tel, u):
         Their telemetry, updated.
     u : float64 array (len(Cmd),)
         Filled with the commands of the tick.
+    user : tuple
+        The user laws and their arrays (``sim.loop``): (pitch law, lateral law, signals,
+        references, commands out, pitch memory, lateral memory, generator, ...).
     """
     mode = int(p[Par.mode])
     if mode == Mode.OPEN_LOOP:
@@ -221,7 +249,7 @@ def controller(t, tick, liftoff_now, x, aux, d, p, tab, c, tel, u):
     phase = d[Disc.phase]
     airborne = phase == Phase.AIRBORNE
     if d[Disc.decision] == Decision.STOP:
-        _rejected(tick, x, aux, d, p, tab, c, tel, u, mode)
+        _rejected(t, tick, x, aux, d, p, tab, c, tel, u, mode, user)
         return
     if mode == Mode.NOMINAL_PROGRAM:
         alpha_cmd = _nominal_program(t, aux, p, c)
@@ -232,7 +260,7 @@ def controller(t, tick, liftoff_now, x, aux, d, p, tab, c, tel, u):
         if liftoff_now:
             anchor_at_liftoff(t, aux[Aux.V], tab, c, p)
         guidance_now = _guidance_tick(tick, p) or liftoff_now
-        _lateral(guidance_now, x, aux, d[Disc.decision], p, tab, c, tel, u, airborne)
+        _lateral(t, guidance_now, x, aux, d, p, tab, c, tel, u, airborne, user)
         if guidance_now:
             tlc_step(t, x, aux[Aux.V], d, p, tab, c, tel)
         alpha_cmd, u[Cmd.throttle_cmd] = tlc_commands(t, d, p, tab, c, tel)
@@ -251,7 +279,11 @@ def controller(t, tick, liftoff_now, x, aux, d, p, tab, c, tel, u):
     elif active(p):
         de = elevator_for(0.0, 1.0, M_F0, E, G, p)  # trim: the attitude is given
     else:
-        tau_program = program_time(tau_att, airborne, p)  # no preview of the late rise
+        tau = program_time(tau_att, airborne, p)  # no preview of the late rise
         law = int(p[Par.pitch_ctrl])
-        de = _pitch_law(law, alpha_cmd, x, aux, phase, M_F0, E, G, u, tab, p, c, tel, tau_program)
+        if law == Pitch.USER:
+            refs = _pitch_references(alpha_cmd, u[Cmd.throttle_cmd], tau, tab, p)
+            de = user_pitch(t, x, aux, phase, refs, (M_F0, E, G), tab, p, c, tel, user)
+        else:
+            de = _pitch_law(law, alpha_cmd, x, aux, phase, M_F0, E, G, u, tab, p, c, tel, tau)
     u[Cmd.delta_e_cmd] = de

@@ -20,8 +20,6 @@ limits.
 
 import math
 
-import numpy as np
-
 from rlv_takeoff.core._jit import njit
 from rlv_takeoff.core.gnc import qp
 from rlv_takeoff.core.gnc.plant_model import pitch_moments
@@ -58,13 +56,14 @@ def mpc_acceleration(alpha_cmd, alpha, omega_z, theta_dot, tab, p, tau_att):
 
 
 @njit
-def controller_memory(p):
-    """The controllers' memory of a run: ``Ctl``, then for the constrained MPC its buffers
-    (d_u, d, the error's scratch, lo, hi) and the solver's workspace, kept from tick to tick."""
+def controller_memory_size(p):
+    """The length of the controllers' memory of a run: ``Ctl``, then for the constrained MPC
+    its buffers (d_u, d, the error's scratch, lo, hi) and the solver's workspace, kept from
+    tick to tick."""
     if int(p[Par.pitch_ctrl]) != Pitch.CMPC:
-        return np.zeros(N_C)
+        return N_C
     n = int(p[Par.mpc_n])
-    return np.zeros(N_C + 3 * n + 2 * qp.rows(n) + qp.workspace(n).size)
+    return N_C + 3 * n + 2 * qp.rows(n) + qp.workspace(n).size
 
 
 @njit

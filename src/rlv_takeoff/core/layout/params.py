@@ -255,6 +255,16 @@ class Par(Table):
     sens_lag_max = "-", "longest sensor latency in control periods"
     rand_off = "-", "offset of the sensors' standard normals (a row per control tick)"
     rand_n = "-", "rows of the sensors' standard normals"
+    user_pitch_prm_off = "-", "offset of the user pitch law's parameters"
+    user_pitch_prm_n = "-", "their number"
+    user_pitch_mem_off = "-", "offset of the user pitch law's initial memory"
+    user_pitch_mem_n = "-", "its length"
+    user_lat_prm_off = "-", "offset of the user lateral law's parameters"
+    user_lat_prm_n = "-", "their number"
+    user_lat_mem_off = "-", "offset of the user lateral law's initial memory"
+    user_lat_mem_n = "-", "its length"
+    user_lat_surfaces = "-", "1: the user lateral law commands the surfaces, 0: accelerations"
+    user_seed = "-", "seed of the user laws' random generator"
 
 
 # the surfaces and the nose wheel: (state, command, limit, rate limit, lag)
@@ -306,6 +316,7 @@ class Pitch(IntEnum):
     LQR = 2
     PID = 3
     CMPC = 4
+    USER = 5  # a user's law through the ABI (gnc.user)
 
 
 class Lateral(IntEnum):
@@ -315,6 +326,7 @@ class Lateral(IntEnum):
     MPC = 0
     PID = 1
     LQR = 2
+    USER = 3  # a user's law through the ABI (gnc.user)
 
 
 class GustAxis(IntEnum):

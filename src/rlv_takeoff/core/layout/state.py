@@ -180,6 +180,7 @@ class Ctl(Table):
     beta_cmd = "rad", "sideslip command"
     pitch_int = "rad", "pitch PID: its integral term, as elevator"
     lat_int = "rad/s^2", "lateral PID: its integral term, as yaw acceleration"
+    user_fail = "-", "a user law's failure: the ``Status`` it ends the run with (0: none)"
 
 
 class Tel(Table):
@@ -292,6 +293,9 @@ class Status(IntEnum):
     log_full = 8
     stopped = 9
     unknown_law = 10  # a pitch or lateral law code the core does not fly (gnc.control)
+    user_law_failed = 11  # a user law returned a non-zero status (gnc.user)
+    user_law_non_finite = 12  # a user law left a command unwritten or not finite
+    user_law_error = 13  # a user law raised an exception (the shell's: the call ends)
 
 
 # what a failed run's metrics say of its status (``failure_reason``), by the status's name;
@@ -305,6 +309,9 @@ FAILURES = {
     "non_finite_state": "non-finite state",
     "log_full": "recorder full",
     "unknown_law": "a control law code the core does not fly (control.pitch or control.lateral)",
+    "user_law_failed": "the user law returned a failure",
+    "user_law_non_finite": "the user law gave a command that is not finite (or none)",
+    "user_law_error": "the user law raised an exception",
 }
 
 

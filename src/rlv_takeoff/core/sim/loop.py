@@ -1,5 +1,8 @@
-"""The multi-rate takeoff loop and its recorder: one compiled call from brake release to the end
-of the run (safe altitude, failure, time limit or a non-finite state)."""
+"""The multi-rate takeoff loop: ``start`` sets a run up at brake release, ``advance`` flies it
+step by step up to a given step or its end (safe altitude, failure, time limit or a non-finite
+state), one compiled call for a whole run or for a tick. Everything a run carries from one
+step to the next lives in two flat arrays, its float state (``layout.Seg``) and its integers
+(``layout.Run``, then ``Disc``): saving them and the log so far saves the run, exactly."""
 
 import math
 
@@ -7,17 +10,22 @@ import numpy as np
 
 from rlv_takeoff.core._jit import njit
 from rlv_takeoff.core.gnc.control import controller, known_laws
-from rlv_takeoff.core.gnc.mpc import controller_memory
+from rlv_takeoff.core.gnc.mpc import controller_memory_size
 from rlv_takeoff.core.gnc.sensors import measure, measured_arrays, sample, truths
+from rlv_takeoff.core.gnc.user import active as user_active
+from rlv_takeoff.core.gnc.user import seed
 from rlv_takeoff.core.layout import (
     N_A,
     N_E,
+    N_L,
     N_S,
     N_SM,
+    N_STAT,
     N_T,
     N_TURB,
     N_U,
     N_X,
+    STAT_INITIAL,
     Aux,
     Ctl,
     Disc,
@@ -28,6 +36,7 @@ from rlv_takeoff.core.layout import (
     State,
     Status,
 )
+from rlv_takeoff.core.layout.user import N_OUT, N_REF, N_RNG, N_RUN, N_SEG, N_SIG, Run, Seg
 from rlv_takeoff.core.plant.ideal import active, nose_lifts
 from rlv_takeoff.core.plant.turbulence import turbulence
 from rlv_takeoff.core.sim.integrate import (
@@ -110,21 +119,45 @@ def _fire_negative(which, t, x, u, d, p, g, xdot, aux, events, n_ev):
 
 
 @njit
-def _control(t, tick, liftoff_now, x, aux, d, p, tab, c, tel, u, sens):
-    """The control laws of a tick (``controller``) on what the sensors measure: the truth
-    itself while every sensor is perfect. ``sens`` is (sensor memory, measurements, and the
-    measured copies of x and aux)."""
-    if p[Par.sens_on] == 0:
-        controller(t, tick, liftoff_now, x, aux, d, p, tab, c, tel, u)
-        return
-    mem, y, xm, am = sens
-    measure(x, aux, p, tab, mem, y)
-    measured_arrays(x, aux, y, xm, am)
-    controller(t, tick, liftoff_now, xm, am, d, p, tab, c, tel, u)
+def _override(u, user):
+    """The commands given for this call (``user[8]``, NaN: the laws' own) in place of the
+    laws'; ``user[9]`` says whether any is given."""
+    if user[9]:
+        commands = user[8]
+        for k in range(commands.shape[0]):
+            if not math.isnan(commands[k]):
+                u[k] = commands[k]
 
 
 @njit
-def _record(log, n, t, x, u, d, aux, c, tel, p, tab, sens, stats):
+def _control(t, tick, liftoff_now, x, aux, d, p, tab, c, tel, u, sens, user):
+    """The control laws of a tick (``controller``) on what the sensors measure: the truth
+    itself while every sensor is perfect; then the commands given in their place. ``sens``
+    is (sensor memory, measurements, and the measured copies of x and aux)."""
+    if p[Par.sens_on] == 0:
+        controller(t, tick, liftoff_now, x, aux, d, p, tab, c, tel, u, user)
+    else:
+        mem, y, xm, am = sens
+        measure(x, aux, p, tab, mem, y)
+        measured_arrays(x, aux, y, xm, am)
+        controller(t, tick, liftoff_now, xm, am, d, p, tab, c, tel, u, user)
+    _override(u, user)
+
+
+@njit
+def _record_user(row, user):
+    """The user laws' memory (pitch, then lateral) and commands out after the core's columns
+    of a log row, if the log has room for them (the shell names them ``user_*``)."""
+    if row.shape[0] > N_L:
+        k = N_L
+        for part in (user[5], user[6], user[4]):
+            for v in part:
+                row[k] = v
+                k += 1
+
+
+@njit
+def _record(log, n, t, x, u, d, aux, c, tel, p, tab, sens, stats, user):
     """Log row n, the measured columns with what the sensors read now (the truth while they
     are perfect), and fold it into the running statistics."""
     mem, y, _, _ = sens
@@ -133,18 +166,19 @@ def _record(log, n, t, x, u, d, aux, c, tel, p, tab, sens, stats):
     else:
         measure(x, aux, p, tab, mem, y)
     record(log, n, t, x, u, d, aux, c, tel, p, y)
+    _record_user(log[n], user)
     accumulate(stats, log[n])
 
 
 @njit
-def _after_events(t, lifted, x, u, d, p, tab, c, tel, g, xdot, aux, events, n_ev, sens):
+def _after_events(t, lifted, x, u, d, p, tab, c, tel, g, xdot, aux, events, n_ev, sens, user):
     """What follows the events carried out at t (the run going on), at a step or at a tick:
     the support loads already negative fire, and if the vehicle has lifted off (``lifted``, or
     one of those) the control laws run again at the lift-off, guidance and clocks included,
     with the events re-evaluated there. Returns the events recorded."""
     n_ev, unloaded = _fire_negative(LOAD_EVENTS, t, x, u, d, p, g, xdot, aux, events, n_ev)
     if (lifted or unloaded != 0) and d[Disc.phase] == Phase.AIRBORNE:
-        _control(t, -1, True, x, aux, d, p, tab, c, tel, u, sens)
+        _control(t, -1, True, x, aux, d, p, tab, c, tel, u, sens, user)
         event_values(x, u, d, p, g, xdot, aux)
     return n_ev
 
@@ -164,7 +198,7 @@ def _timed_faults(t, x, u, d, p, g, xdot, aux, events, n_ev):
 
 @njit
 def _inputs_changed(
-    t, x, u, d, p, tab, c, tel, g_before, g, xdot, aux, events, n_ev, log, n_log, sens, stats
+    t, x, u, d, p, tab, c, tel, g_before, g, xdot, aux, events, n_ev, log, n_log, sens, stats, user
 ):
     """The inputs held over the coming step changed at t (a tick's commands in the ideal mode,
     the turbulence of a new step): ``g`` and ``xdot`` are evaluated again, and an event the
@@ -180,11 +214,11 @@ def _inputs_changed(
         if status == Status.RUNNING:
             lifted = not was_airborne and d[Disc.phase] == Phase.AIRBORNE
             n_ev = _after_events(
-                t, lifted, x, u, d, p, tab, c, tel, g, xdot, aux, events, n_ev, sens
+                t, lifted, x, u, d, p, tab, c, tel, g, xdot, aux, events, n_ev, sens, user
             )
         if n_log >= log.shape[0] or n_ev >= events.shape[0]:
             return n_log, n_ev, Status.log_full
-        _record(log, n_log, t, x, u, d, aux, c, tel, p, tab, sens, stats)
+        _record(log, n_log, t, x, u, d, aux, c, tel, p, tab, sens, stats, user)
         n_log += 1
     return n_log, n_ev, status
 
@@ -198,8 +232,99 @@ def _finite(x):
 
 
 @njit
-def fly(x0, d0, p, tab, log, events, stats):
-    """Fly one run, brake release (or the initial state) to its end, in one compiled call.
+def segments(p):
+    """Where each part of a run's float state lies (``layout.Seg``, in order): their offsets,
+    then the length of the whole."""
+    n_sens = (N_SM + int(p[Par.sens_lag_max]) + 1) * N_S
+    sizes = (
+        N_X,
+        N_U,
+        N_T,
+        N_X,
+        N_A,
+        N_E,
+        N_TURB,
+        N_STAT,
+        N_S,
+        N_X,
+        N_A,
+        N_SIG,
+        N_REF,
+        N_OUT,
+        controller_memory_size(p),
+        n_sens,
+        int(p[Par.user_pitch_mem_n]),
+        int(p[Par.user_lat_mem_n]),
+        N_RNG,
+    )
+    off = np.zeros(N_SEG + 1, np.int64)
+    for j in range(N_SEG):
+        off[j + 1] = off[j] + sizes[j]
+    return off
+
+
+@njit
+def _part(m, off, j):
+    return m[off[j] : off[j + 1]]
+
+
+@njit
+def _parts(m, k, p, law_pitch, law_lateral, commands):
+    """Views of a run's state: (x, u, d, tel, xdot, aux, g, z, stats, c, sens, user); ``sens``
+    the sensors' memory, measurements and the measured copies of x and aux; ``user`` the laws
+    and their arrays (as ``gnc.control.controller`` reads them) with the commands given in
+    place of the laws' and whether any is."""
+    o = segments(p)
+    sens = (
+        _part(m, o, Seg.sens).reshape((N_SM + int(p[Par.sens_lag_max]) + 1, N_S)),
+        _part(m, o, Seg.y),
+        _part(m, o, Seg.xm),
+        _part(m, o, Seg.am),
+    )
+    overriding = False
+    for v in commands:
+        if not math.isnan(v):
+            overriding = True
+    user = (
+        law_pitch,
+        law_lateral,
+        _part(m, o, Seg.sig),
+        _part(m, o, Seg.ref),
+        _part(m, o, Seg.out),
+        _part(m, o, Seg.mem_pitch),
+        _part(m, o, Seg.mem_lateral),
+        _part(m, o, Seg.rng).view(np.uint64),
+        commands,
+        overriding,
+    )
+    return (
+        _part(m, o, Seg.x),
+        _part(m, o, Seg.u),
+        k[N_RUN:],
+        _part(m, o, Seg.tel),
+        _part(m, o, Seg.xdot),
+        _part(m, o, Seg.aux),
+        _part(m, o, Seg.g),
+        _part(m, o, Seg.z),
+        _part(m, o, Seg.stats),
+        _part(m, o, Seg.c),
+        sens,
+        user,
+    )
+
+
+@njit
+def _stop(k, step, n_log, n_ev, status):
+    """Keep where the run is in its integers; returns its status."""
+    k[Run.step], k[Run.n_log], k[Run.n_ev], k[Run.status] = step, n_log, n_ev, status
+    return status
+
+
+@njit
+def start(x0, d0, p, tab, m, k, log, events, law_pitch, law_lateral, commands):
+    """Set a run up at brake release (or its initial state) in ``m`` (``segments(p)[-1]``
+    floats) and ``k`` (len(Run) + len(Disc) integers): the controllers' first tick, the events
+    already due, the first log row. Returns the status (RUNNING, or how the run ended already).
 
     Parameters
     ----------
@@ -211,72 +336,86 @@ def fly(x0, d0, p, tab, log, events, stats):
     p : float64 array (len(Par),)
         Parameters, SI and radians (``config.pack``).
     tab : float64 array
-        Schedules, MPC rows, the nominal trajectory, the turbulence normals and the sensors'
-        coefficients and standard normals, at the offsets ``p`` holds.
-    log : float64 array (rows, len(Log))
-        Filled with one row per logged step and per event, SI and radians.
+        Schedules, MPC rows, the nominal trajectory, the turbulence normals, the sensors'
+        coefficients and standard normals, the user laws' parameters and initial memory, at
+        the offsets ``p`` holds.
+    log : float64 array (rows, len(Log) or more)
+        Filled with one row per logged step and per event, SI and radians; columns past
+        len(Log) take the user laws' memory and commands (``_record_user``).
     events : float64 array (rows, len(EvCol))
         Filled with the located events.
-    stats : float64 array (len(Stat),)
-        The running statistics of every row, logged or not (``layout.Stat``), from
-        ``layout.STAT_INITIAL``.
-
-    Returns
-    -------
-    (rows logged, events logged, status): the status is a ``Status``.
+    law_pitch, law_lateral : ``gnc.user.LAW``
+        The user laws (``gnc.user.no_law`` for a channel no user law flies).
+    commands : float64 array (len(Cmd),)
+        Commands in place of the laws' (NaN: the laws' own).
     """
-    x = x0.copy()
-    d = d0.copy()
-    u = np.zeros(N_U)
-    c = controller_memory(p)
-    tel = np.zeros(N_T)
+    m[:] = 0.0
+    k[:] = 0
+    x, u, d, tel, xdot, aux, g0, z, stats, c, sens, user = _parts(
+        m, k, p, law_pitch, law_lateral, commands
+    )
+    x[:] = x0
+    d[:] = d0
+    stats[:] = STAT_INITIAL
     c[Ctl.K_F] = 1.0
     c[Ctl.t_rotation] = -1.0
+    for part, off in ((user[5], Par.user_pitch_mem_off), (user[6], Par.user_lat_mem_off)):
+        o = int(p[off])
+        part[:] = tab[o : o + part.shape[0]]
+    seed(user[7], int(p[Par.user_seed]))
+    n_log, n_ev, t = 0, 0, 0.0
+    if p[Par.turb_W20] > 0.0:
+        turbulence(0, x, u, d, p, tab, z, np.empty((6, 3, 3)))
+    event_values(x, u, d, p, g0, xdot, aux)
+    if p[Par.sens_on] != 0:
+        sample(0, x, aux, p, tab, sens[0])
+    _control(t, 0, False, x, aux, d, p, tab, c, tel, u, sens, user)
+    n_ev = _ideal_rotation(t, x, u, d, p, aux, events, n_ev)
+    event_values(x, u, d, p, g0, xdot, aux)
+    n_ev = _after_events(t, False, x, u, d, p, tab, c, tel, g0, xdot, aux, events, n_ev, sens, user)
+    n_ev = _fire_negative(PASSED_AT_START, t, x, u, d, p, g0, xdot, aux, events, n_ev)[0]
+    _record(log, n_log, t, x, u, d, aux, c, tel, p, tab, sens, stats, user)
+    n_log += 1
+    status = Status.RUNNING
+    if not known_laws(p):  # a law code the dispatch does not wire flies nothing in its place
+        status = Status.unknown_law
+    elif c[Ctl.user_fail] != 0:
+        status = int(c[Ctl.user_fail])
+    return _stop(k, 0, n_log, n_ev, status)
+
+
+@njit
+def advance(m, k, p, tab, log, events, law_pitch, law_lateral, commands, i_stop):
+    """Fly the run of (m, k) (``start``) on from its next step up to step ``i_stop`` (not
+    flown) or to its end, the laws' commands replaced by those of ``commands`` that are not
+    NaN at every control tick; the arrays are as ``start``'s. Returns the status: RUNNING if
+    the run goes on, else how it ended (then a later call flies nothing)."""
+    if k[Run.status] != Status.RUNNING:
+        return k[Run.status]
+    x, u, d, tel, xdot, aux, g0, z, stats, c, sens, user = _parts(
+        m, k, p, law_pitch, law_lateral, commands
+    )
     work = np.empty((5, N_X))
     x_new = np.empty(N_X)
     x_try = np.empty(N_X)
-    xdot = np.empty(N_X)
-    aux = np.empty(N_A)
-    g0 = np.empty(N_E)
     g1 = np.empty(N_E)
     g_try = np.empty(N_E)
     s_ev = np.empty(N_E)
     dt = p[Par.dt]
     n_steps = int(p[Par.t_end] / dt + 0.5)
     n_ctrl = max(1, int(p[Par.control_period] / dt + 0.5))
-    n_log, n_ev = 0, 0
-    t = 0.0
+    n_log, n_ev, i0 = k[Run.n_log], k[Run.n_ev], k[Run.step]
     ideal = active(p)
     log_every = int(p[Par.log_every])  # 0: the first row, the events and the last row only
     sensing = p[Par.sens_on] != 0
     timed_faults = p[Par.timed_faults] != 0.0
-    # sensor memory (then a buffer of a tick's truth per tick of the longest latency), the
-    # measurements, and the measured copies of x and aux the controllers read
-    sens = (
-        np.zeros((N_SM + int(p[Par.sens_lag_max]) + 1, N_S)),
-        np.empty(N_S),
-        np.empty(N_X),
-        np.empty(N_A),
-    )
+    user_laws = user_active(p)
     turbulent = p[Par.turb_W20] > 0.0
-    z = np.zeros(N_TURB)  # the forming filters, started at brake release
     z_work = np.empty((6, 3, 3))
-    if turbulent:
-        turbulence(0, x, u, d, p, tab, z, z_work)
-
-    event_values(x, u, d, p, g0, xdot, aux)
-    if sensing:
-        sample(0, x, aux, p, tab, sens[0])
-    _control(t, 0, False, x, aux, d, p, tab, c, tel, u, sens)
-    n_ev = _ideal_rotation(t, x, u, d, p, aux, events, n_ev)
-    event_values(x, u, d, p, g0, xdot, aux)
-    n_ev = _after_events(t, False, x, u, d, p, tab, c, tel, g0, xdot, aux, events, n_ev, sens)
-    n_ev = _fire_negative(PASSED_AT_START, t, x, u, d, p, g0, xdot, aux, events, n_ev)[0]
-    _record(log, n_log, t, x, u, d, aux, c, tel, p, tab, sens, stats)
-    n_log += 1
-    if not known_laws(p):  # a law code the dispatch does not wire flies nothing in its place
-        return n_log, n_ev, Status.unknown_law
-    for i in range(n_steps):
+    if i0 == 0 and user[9]:  # the commands of the first tick, which ``start`` flew
+        _override(u, user)
+        event_values(x, u, d, p, g0, xdot, aux)
+    for i in range(i0, min(i_stop, n_steps)):
         t = i * dt
         if timed_faults:  # tested here: a call hands its arrays over at a cost, every step
             n_ev = _timed_faults(t, x, u, d, p, g0, xdot, aux, events, n_ev)
@@ -286,18 +425,26 @@ def fly(x0, d0, p, tab, log, events, stats):
             # fmt: off
             n_log, n_ev, status = _inputs_changed(
                 t, x, u, d, p, tab, c, tel, g_try, g0, xdot, aux, events, n_ev,
-                log, n_log, sens, stats,
+                log, n_log, sens, stats, user,
             )
             # fmt: on
             if status != Status.RUNNING:
-                return n_log, n_ev, status
+                return _stop(k, i, n_log, n_ev, status)
         if i % n_ctrl == 0 and i > 0:
+            if user_laws:  # where the run is, should a user law raise
+                _stop(k, i, n_log, n_ev, Status.RUNNING)
             # with perfect sensors the laws themselves, not through _control: every array
             # handed through a wrapper costs its reference counts, every tick
             if sensing:
-                _control(t, i // n_ctrl, False, x, aux, d, p, tab, c, tel, u, sens)
+                _control(t, i // n_ctrl, False, x, aux, d, p, tab, c, tel, u, sens, user)
             else:
-                controller(t, i // n_ctrl, False, x, aux, d, p, tab, c, tel, u)
+                controller(t, i // n_ctrl, False, x, aux, d, p, tab, c, tel, u, user)
+                _override(u, user)
+            if c[Ctl.user_fail] != 0:  # the last row shows the state it failed at
+                if n_log < log.shape[0]:
+                    _record(log, n_log, t, x, u, d, aux, c, tel, p, tab, sens, stats, user)
+                    n_log += 1
+                return _stop(k, i, n_log, n_ev, int(c[Ctl.user_fail]))
             if ideal:  # the attitude, hence every event function, follows the commands
                 n_ev = _ideal_rotation(t, x, u, d, p, aux, events, n_ev)
                 g_try[:] = g0
@@ -305,11 +452,11 @@ def fly(x0, d0, p, tab, log, events, stats):
                 # fmt: off
                 n_log, n_ev, status = _inputs_changed(
                     t, x, u, d, p, tab, c, tel, g_try, g0, xdot, aux, events, n_ev,
-                    log, n_log, sens, stats,
+                    log, n_log, sens, stats, user,
                 )
                 # fmt: on
                 if status != Status.RUNNING:
-                    return n_log, n_ev, status
+                    return _stop(k, i, n_log, n_ev, status)
         h = dt
         while True:
             # xdot holds the derivative at x (from its event evaluation) unless the attitude
@@ -344,16 +491,21 @@ def fly(x0, d0, p, tab, log, events, stats):
                         status = s
             event_values(x, u, d, p, g0, xdot, aux)
             if status == Status.RUNNING:
+                # fmt: off
                 n_ev = _after_events(
-                    t, lifted, x, u, d, p, tab, c, tel, g0, xdot, aux, events, n_ev, sens
+                    t, lifted, x, u, d, p, tab, c, tel, g0, xdot, aux, events, n_ev, sens,
+                    user,
                 )
+                # fmt: on
             # a full event record would drop the next event (a lift-off among them)
             if n_log >= log.shape[0] or n_ev >= events.shape[0]:
-                return n_log, n_ev, Status.log_full
-            _record(log, n_log, t, x, u, d, aux, c, tel, p, tab, sens, stats)
+                return _stop(k, i, n_log, n_ev, Status.log_full)
+            _record(log, n_log, t, x, u, d, aux, c, tel, p, tab, sens, stats, user)
             n_log += 1
+            if status == Status.RUNNING and c[Ctl.user_fail] != 0:  # at a lift-off's tick
+                status = int(c[Ctl.user_fail])
             if status != Status.RUNNING:
-                return n_log, n_ev, status
+                return _stop(k, i, n_log, n_ev, status)
             if h <= T_MIN_STEP:
                 break
         nq = 1.0 / math.sqrt(
@@ -364,18 +516,34 @@ def fly(x0, d0, p, tab, log, events, stats):
         x[State.q2] *= nq
         x[State.q3] *= nq
         if not _finite(x):
-            return n_log, n_ev, Status.non_finite_state
+            return _stop(k, i, n_log, n_ev, Status.non_finite_state)
         if sensing and (i + 1) % n_ctrl == 0:  # the state of the next tick: sample it now,
             sample((i + 1) // n_ctrl, x, aux, p, tab, sens[0])  # so the log shows it there
         # every step's row is made and folded into the statistics, so that the metrics are
         # exact at any log rate; the next free row holds it, and only a logged one is kept
         if n_log >= log.shape[0]:
-            return n_log, n_ev, Status.log_full
-        if sensing:
-            _record(log, n_log, (i + 1) * dt, x, u, d, aux, c, tel, p, tab, sens, stats)
+            return _stop(k, i, n_log, n_ev, Status.log_full)
+        if sensing or user_laws:
+            _record(log, n_log, (i + 1) * dt, x, u, d, aux, c, tel, p, tab, sens, stats, user)
         else:  # as at the tick: not through the wrapper
             record(log, n_log, (i + 1) * dt, x, u, d, aux, c, tel, p, truths(x, aux, sens[1]))
             accumulate(stats, log[n_log])
         if (log_every > 0 and (i + 1) % log_every == 0) or i == n_steps - 1:
             n_log += 1
-    return n_log, n_ev, Status.time_limit
+    if min(i_stop, n_steps) < n_steps:
+        return _stop(k, max(i0, i_stop), n_log, n_ev, Status.RUNNING)
+    return _stop(k, n_steps, n_log, n_ev, Status.time_limit)
+
+
+@njit
+def advance_many(m, k, p, tab, log, events, law_pitch, law_lateral, commands, n_ticks):
+    """``advance`` each run of a batch (a row of every array: m, k, p, tab, commands; a
+    block of log and events) ``n_ticks`` control ticks on, in one call; returns the statuses."""
+    status = np.empty(m.shape[0], np.int64)
+    for j in range(m.shape[0]):
+        n_ctrl = max(1, int(p[j, Par.control_period] / p[j, Par.dt] + 0.5))
+        i_stop = k[j, Run.step] + n_ticks * n_ctrl
+        status[j] = advance(
+            m[j], k[j], p[j], tab[j], log[j], events[j], law_pitch, law_lateral, commands[j], i_stop
+        )
+    return status
