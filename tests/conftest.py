@@ -36,4 +36,4 @@ def _a_shell_test_flies_nothing(request, monkeypatch):
             "mark it @pytest.mark.compiled"
         )
 
-    monkeypatch.setattr(entry, "fly", refuse)
+    monkeypatch.setattr(entry, "kernels", refuse)
