@@ -25,6 +25,7 @@ _EXPORTS = {
     "write_results": "files.results",
     "Result": "simulation.flight",
     "simulate": "simulation.flight",
+    "Simulator": "simulation.stepper",
     "run_campaign": "views.campaign",  # the campaign, with its report written
     "linearize": "analysis.linear",
     "iosystem": "analysis.linear",

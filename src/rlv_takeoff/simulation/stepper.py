@@ -1,0 +1,348 @@
+"""A run flown tick by tick from Python (``Simulator``): reset, step with commands in place of
+the laws', named observations and a complete snapshot of the run, all on the compiled loop's
+own arrays (``core.sim.loop``: a run is its floats ``m``, its integers ``k``, its log and its
+events), so that a run flown a tick a call, or saved and restored, is the run ``simulate``
+flies, bit for bit."""
+
+from __future__ import annotations
+
+import difflib
+import hashlib
+import math
+import operator
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from rlv_takeoff.config import Scenario, Vehicle, load_scenario, override, validate_scenario
+from rlv_takeoff.core import layout as lay
+from rlv_takeoff.core.entry import (
+    EVENTS_MAX,
+    NO_COMMANDS,
+    NO_LAWS,
+    announce_compilation,
+    interruptible,
+    kernels,
+    log_rows,
+    state_size,
+    stepper,
+)
+from rlv_takeoff.core.layout.user import Run, Seg
+from rlv_takeoff.core.sim.loop import segments
+from rlv_takeoff.design.nominal import DesignError
+from rlv_takeoff.simulation.flight import Result, prepare, result_of
+
+# the commands a step may give, SI and radians (``layout.Cmd``: the turbulence held in the same
+# array is the model's, not a command), and each angle in degrees too: name -> (index, to SI)
+_CONTROLS = [c for c in lay.Cmd if c.name.endswith("_cmd")]
+COMMANDS: dict[str, tuple[int, float]] = {
+    **{c.name: (int(c), 1.0) for c in _CONTROLS},
+    **{f"{c.name}_deg": (int(c), math.radians(1.0)) for c in _CONTROLS if c.unit == "rad"},
+}
+_NAMES = {**{s.name: (0, int(s)) for s in lay.State}, **{a.name: (1, int(a)) for a in lay.Aux}}
+_NAMES.update({c.name: (2, int(c)) for c in lay.Cmd})
+_PHASES = {int(phase): phase for phase in lay.Phase}
+# plain ints: an enum member costs numpy a conversion as an index, on the hot path
+_STEP, _N_LOG, _N_EV, _STATUS = int(Run.step), int(Run.n_log), int(Run.n_ev), int(Run.status)
+_PHASE = len(Run) + int(lay.Disc.phase)
+_RUNNING = int(lay.Status.RUNNING)
+
+
+def _unknown(name: str, known: Mapping[str, object], what: str) -> str:
+    close = difflib.get_close_matches(name, list(known), n=3, cutoff=0.5)
+    hint = f"; did you mean {', '.join(close)}?" if close else f"; known: {', '.join(known)}"
+    return f"no {what} {name!r}{hint}"
+
+
+class Observation(Mapping[str, float]):
+    """The run at ``t_s``, SI and radians (the core's units, not the ``Result``'s degrees): a
+    read-only mapping of every name of ``layout.State``, ``Aux`` and ``Cmd`` to its value, with
+    the arrays themselves (copies, taken when the observation was made): ``x`` by ``State``,
+    ``aux`` by ``Aux``, ``u`` the commands held over the last tick by ``Cmd``; and the contact
+    ``phase`` (``layout.Phase``)."""
+
+    __slots__ = ("aux", "phase", "t_s", "u", "x")
+
+    def __init__(
+        self, t_s: float, phase: lay.Phase, x: np.ndarray, aux: np.ndarray, u: np.ndarray
+    ) -> None:
+        self.t_s, self.phase, self.x, self.aux, self.u = t_s, phase, x, aux, u
+
+    def __getitem__(self, name: str) -> float:
+        if name not in _NAMES:
+            raise KeyError(_unknown(name, _NAMES, "state, auxiliary or command"))
+        array, index = _NAMES[name]
+        return float((self.x, self.aux, self.u)[array][index])
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(_NAMES)
+
+    def __len__(self) -> int:
+        return len(_NAMES)
+
+    def __repr__(self) -> str:
+        return f"Observation(t_s={self.t_s:g}, phase={self.phase.name}, V={self['V']:.6g} m/s)"
+
+
+@dataclass(frozen=True)
+class Snapshot:
+    """A run at one instant, complete (``Simulator.state``): copies of the loop's arrays (the
+    floats ``m``, the integers ``k``, the log rows and the events so far), the seed of its
+    random streams and the identity of the run it belongs to. Opaque; it pickles."""
+
+    identity: str
+    scenario: str
+    seed: int | None
+    m: np.ndarray
+    k: np.ndarray
+    log: np.ndarray
+    events: np.ndarray
+
+
+def stream_seeds(seed: int) -> tuple[int, int, int]:
+    """The seeds of the turbulence, the sensors and the user laws' generator that
+    ``Simulator.reset(seed)`` flies: the first three 63-bit words of
+    ``numpy.random.SeedSequence(seed)``."""
+    words = np.random.SeedSequence(seed).generate_state(3, np.uint64) >> np.uint64(1)
+    return int(words[0]), int(words[1]), int(words[2])
+
+
+def _seeded(scenario: Scenario, seed: int) -> Scenario:
+    """``scenario`` with its random streams drawn from ``seed`` (``stream_seeds``); the user
+    laws' seed only where the configuration has one."""
+    turbulence, sensors, user = stream_seeds(seed)
+    sections: dict[str, dict[str, object]] = {
+        "wind": {"turbulence_seed": turbulence},
+        "sensors": {"seed": sensors},
+    }
+    if hasattr(getattr(scenario.control, "user", None), "seed"):
+        sections["control"] = {"user": {"seed": user}}
+    return override(scenario, **sections)
+
+
+class Simulator:
+    """A scenario flown tick by tick (one control period a tick), from Python.
+
+    ``reset`` sets it at brake release; ``step`` flies control ticks, commands given replacing
+    the laws' own; ``observation`` names the state; ``state`` and ``restore`` save and
+    restore the run exactly; ``result`` is its ``Result`` so far. Flown ``step(1)`` by
+    ``step(1)`` to its end (``done``) it is ``simulate(scenario)`` bit for bit.
+
+    Parameters
+    ----------
+    scenario : Scenario, str or Path
+        As ``simulate`` takes it: a scenario object, a built-in name or a TOML file.
+    vehicle : Vehicle, optional
+        The vehicle; by default the scenario's own.
+
+    Raises
+    ------
+    ConfigError
+        The scenario is not valid (the key named).
+    DesignError
+        Its nominal trajectory cannot be designed (``simulate`` gives a Result with the
+        status ``nominal_design_failed`` instead): there is no run to step.
+
+    The arrays ``x`` (by ``layout.State``), ``aux`` (``Aux``) and ``u`` (``Cmd``) are read-only
+    views of the run's own state, for hot loops: they change as it flies; ``observation`` (and
+    what ``reset`` and ``step`` return) holds copies. The first Simulator of a process compiles
+    the binding of the loop to the laws (a few seconds, once).
+    """
+
+    def __init__(self, scenario: Scenario | str | Path, vehicle: Vehicle | None = None) -> None:
+        if not isinstance(scenario, Scenario):
+            scenario, loaded = load_scenario(scenario)
+            vehicle = vehicle or loaded
+        self._base, self._vehicle = validate_scenario(scenario, vehicle)
+        announce_compilation()
+        digest = hashlib.sha256(self._base.model_dump_json().encode())
+        digest.update(self._vehicle.model_dump_json().encode())
+        self._identity = digest.hexdigest()
+        self._laws = NO_LAWS
+        self._start = kernels()[0]
+        self._advance = stepper(self._laws)
+        self._load(None)
+        self._allocate()
+        self.reset()
+
+    def _load(self, seed: int | None) -> None:
+        """The arrays of the run of ``seed`` (None: the scenario's own streams): they differ
+        from another seed's in their random numbers alone, not in their sizes."""
+        scenario = self._base if seed is None else _seeded(self._base, seed)
+        try:
+            packed, nominal, schedules = prepare(scenario, self._vehicle)
+        except DesignError as exc:
+            raise DesignError(
+                f"scenario '{self._base.name}': its nominal cannot be designed ({exc}), so "
+                "there is no run to step"
+            ) from None
+        self._scenario, self._seed = scenario, seed
+        self._packed, self._nominal, self._schedules = packed, nominal, schedules
+        self._p, self._tab = packed.p, packed.tab
+
+    def _allocate(self) -> None:
+        """The state, the recorder and the views of the run (``_load``)."""
+        p = self._p
+        n_m, n_k = state_size(p)
+        self._m, self._k = np.empty(n_m), np.empty(n_k, np.int64)
+        # the room ``run_packed`` ends with, at most: the run it flies, whatever room it needs
+        self._log = np.empty((log_rows(p, EVENTS_MAX), lay.N_L))
+        self._events = np.empty((EVENTS_MAX, lay.N_EV_COL))
+        self._o = o = segments(p)
+        self.x, self.aux, self.u = self._view(Seg.x), self._view(Seg.aux), self._view(Seg.u)
+        self._stats = self._m[o[Seg.stats] : o[Seg.stats + 1]]
+        self._commands = np.empty(lay.N_U)
+        self._n_ctrl = max(1, int(p[lay.Par.control_period] / p[lay.Par.dt] + 0.5))
+        self._dt = float(p[lay.Par.dt])
+        self._log_every = int(p[lay.Par.log_every])
+
+    def _view(self, part: int) -> np.ndarray:
+        view = self._m[self._o[part] : self._o[part + 1]]
+        view.flags.writeable = False
+        return view
+
+    def reset(self, seed: int | None = None) -> Observation:
+        """Back to brake release (the scenario's initial state); with ``seed``, the random
+        streams (turbulence, sensors and the user laws' generator) drawn from it
+        (``stream_seeds``), else the scenario's own. Returns the observation."""
+        if seed is not None:
+            seed = operator.index(seed)
+        if seed != self._seed:
+            self._load(seed)
+        packed = self._packed
+        arrays = (self._p, self._tab, self._m, self._k, self._log, self._events)
+        self._start(packed.x0, packed.d0, *arrays, *self._laws, NO_COMMANDS)
+        return self.observation
+
+    def step(self, n_ticks: int = 1, commands: Mapping[str, float] | None = None) -> Observation:
+        """Fly ``n_ticks`` control ticks on (fewer if the run ends on the way), with
+        ``commands`` (name: value, SI and radians, or degrees for a ``*_deg`` name; the names of
+        ``COMMANDS``) in place of the laws' own at each of them; NaN leaves a channel to its
+        law. Returns the observation. ``RuntimeError`` once the run has ended."""
+        k = self._k
+        if k[_STATUS] != _RUNNING:
+            raise RuntimeError(
+                f"the run has ended ({self.status} at t = {self.t_s:g} s): reset() or "
+                "restore() before step()"
+            )
+        given = NO_COMMANDS if commands is None else self._given(commands)
+        i_stop = k[_STEP] + operator.index(n_ticks) * self._n_ctrl
+        try:
+            self._advance(self._m, k, self._p, self._tab, self._log, self._events, given, i_stop)
+        except SystemError:
+            with interruptible():  # a Ctrl-C in the compiled call is a KeyboardInterrupt
+                raise
+        return self.observation
+
+    def _given(self, commands: Mapping[str, float]) -> np.ndarray:
+        """The commands array of ``commands`` (NaN where none is given)."""
+        given = self._commands
+        given[:] = np.nan
+        for name, value in commands.items():
+            if name not in COMMANDS:
+                raise ValueError(_unknown(name, COMMANDS, "command"))
+            index, to_si = COMMANDS[name]
+            given[index] = float(value) * to_si
+        return given
+
+    @property
+    def observation(self) -> Observation:
+        """The run now (copies of its arrays)."""
+        return Observation(self.t_s, self.phase, self.x.copy(), self.aux.copy(), self.u.copy())
+
+    @property
+    def done(self) -> bool:
+        """Whether the run has ended (its ``status`` is not ``RUNNING``)."""
+        return bool(self._k[_STATUS] != _RUNNING)
+
+    @property
+    def status(self) -> str:
+        """``RUNNING``, or how the run ended (a ``layout.Status`` name, as ``Result.status``)."""
+        return lay.Status(int(self._k[_STATUS])).name
+
+    @property
+    def phase(self) -> lay.Phase:
+        """The contact phase now."""
+        return _PHASES[int(self._k[_PHASE])]
+
+    @property
+    def t_s(self) -> float:
+        """The time of the state [s]: that of the next tick while the run goes on, that of its
+        last row once it has ended (an event within a step ends it there)."""
+        if self._k[_STATUS] == _RUNNING:
+            return int(self._k[_STEP]) * self._dt
+        return float(self._log[self._k[_N_LOG] - 1, lay.Log.t_s])
+
+    @property
+    def seed(self) -> int | None:
+        """The seed of the random streams flown (``reset``); None: the scenario's own."""
+        return self._seed
+
+    @property
+    def scenario(self) -> Scenario:
+        """The scenario flown, with the seeds of its random streams (``reset``)."""
+        return self._scenario
+
+    def _rows(self) -> int:
+        """The log rows of the run so far: those kept and, while it goes on, the row of the
+        state now if the log rate did not keep it (the last row of a run ending now)."""
+        k = self._k
+        n, step = int(k[_N_LOG]), int(k[_STEP])
+        if k[_STATUS] != _RUNNING or step == 0:
+            return n
+        every = self._log_every
+        return n if every > 0 and step % every == 0 else n + 1
+
+    def result(self) -> Result:
+        """The ``Result`` of the run so far (its time series, events and metrics, with the
+        state now as its last row; the status ``RUNNING`` while it goes on); once ``done``,
+        the Result ``simulate`` gives."""
+        flown = (
+            self._log[: self._rows()].copy(),
+            self._events[: self._k[_N_EV]].copy(),
+            int(self._k[_STATUS]),
+            self._stats.copy(),
+        )
+        return result_of(
+            self._scenario, self._vehicle, self._packed, flown, self._nominal, self._schedules
+        )
+
+    def state(self) -> Snapshot:
+        """A complete snapshot of the run now (``restore``): every array the loop carries from
+        one step to the next, copied."""
+        return Snapshot(
+            self._identity,
+            self._base.name,
+            self._seed,
+            self._m.copy(),
+            self._k.copy(),
+            self._log[: min(int(self._k[_N_LOG]) + 1, self._log.shape[0])].copy(),
+            self._events[: self._k[_N_EV]].copy(),
+        )
+
+    def restore(self, snapshot: Snapshot) -> Observation:
+        """The run back where ``snapshot`` (``state``) was taken, with its random streams;
+        ``ValueError`` for a snapshot of another scenario, vehicle or laws. Returns the
+        observation."""
+        if not isinstance(snapshot, Snapshot) or snapshot.identity != self._identity:
+            whose = (
+                f"of scenario '{snapshot.scenario}' (or another vehicle)"
+                if isinstance(snapshot, Snapshot)
+                else f"{type(snapshot).__name__}, not a Simulator.state()"
+            )
+            raise ValueError(
+                f"cannot restore a snapshot {whose} into a Simulator of scenario "
+                f"'{self._base.name}'"
+            )
+        if snapshot.seed != self._seed:
+            self._load(snapshot.seed)
+        self._m[:] = snapshot.m
+        self._k[:] = snapshot.k
+        self._log[: len(snapshot.log)] = snapshot.log
+        self._events[: len(snapshot.events)] = snapshot.events
+        return self.observation
+
+    def __repr__(self) -> str:
+        return f"Simulator('{self._base.name}', t_s={self.t_s:g}, status={self.status})"
