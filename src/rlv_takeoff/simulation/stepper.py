@@ -47,7 +47,7 @@ _PHASES = {int(phase): phase for phase in lay.Phase}
 # plain ints: an enum member costs numpy a conversion as an index, on the hot path
 _STEP, _N_LOG, _N_EV, _STATUS = int(Run.step), int(Run.n_log), int(Run.n_ev), int(Run.status)
 _PHASE = len(Run) + int(lay.Disc.phase)
-_RUNNING = int(lay.Status.RUNNING)
+_RUNNING, _T = int(lay.Status.RUNNING), int(lay.Log.t_s)
 
 
 def _unknown(name: str, known: Mapping[str, object], what: str) -> str:
@@ -103,9 +103,10 @@ class Snapshot:
 
 def stream_seeds(seed: int) -> tuple[int, int, int]:
     """The seeds of the turbulence, the sensors and the user laws' generator that
-    ``Simulator.reset(seed)`` flies: the first three 63-bit words of
-    ``numpy.random.SeedSequence(seed)``."""
-    words = np.random.SeedSequence(seed).generate_state(3, np.uint64) >> np.uint64(1)
+    ``Simulator.reset(seed)`` flies: the first three words of
+    ``numpy.random.SeedSequence(seed)``, cut to 53 bits (the user laws' seed is exact in a
+    float parameter)."""
+    words = np.random.SeedSequence(seed).generate_state(3, np.uint64) >> np.uint64(11)
     return int(words[0]), int(words[1]), int(words[2])
 
 
@@ -222,13 +223,13 @@ class Simulator:
         ``COMMANDS``) in place of the laws' own at each of them; NaN leaves a channel to its
         law. Returns the observation. ``RuntimeError`` once the run has ended."""
         k = self._k
-        if k[_STATUS] != _RUNNING:
+        if k.item(_STATUS) != _RUNNING:  # ``item``: numpy's scalars are slow on this path
             raise RuntimeError(
                 f"the run has ended ({self.status} at t = {self.t_s:g} s): reset() or "
                 "restore() before step()"
             )
         given = NO_COMMANDS if commands is None else self._given(commands)
-        i_stop = k[_STEP] + operator.index(n_ticks) * self._n_ctrl
+        i_stop = k.item(_STEP) + operator.index(n_ticks) * self._n_ctrl
         try:
             self._advance(self._m, k, self._p, self._tab, self._log, self._events, given, i_stop)
         except SystemError:
@@ -250,12 +251,14 @@ class Simulator:
     @property
     def observation(self) -> Observation:
         """The run now (copies of its arrays)."""
-        return Observation(self.t_s, self.phase, self.x.copy(), self.aux.copy(), self.u.copy())
+        at = self.t_s
+        phase = _PHASES[self._k.item(_PHASE)]
+        return Observation(at, phase, self.x.copy(), self.aux.copy(), self.u.copy())
 
     @property
     def done(self) -> bool:
         """Whether the run has ended (its ``status`` is not ``RUNNING``)."""
-        return bool(self._k[_STATUS] != _RUNNING)
+        return self._k.item(_STATUS) != _RUNNING
 
     @property
     def status(self) -> str:
@@ -265,15 +268,16 @@ class Simulator:
     @property
     def phase(self) -> lay.Phase:
         """The contact phase now."""
-        return _PHASES[int(self._k[_PHASE])]
+        return _PHASES[self._k.item(_PHASE)]
 
     @property
     def t_s(self) -> float:
         """The time of the state [s]: that of the next tick while the run goes on, that of its
         last row once it has ended (an event within a step ends it there)."""
-        if self._k[_STATUS] == _RUNNING:
-            return int(self._k[_STEP]) * self._dt
-        return float(self._log[self._k[_N_LOG] - 1, lay.Log.t_s])
+        k = self._k
+        if k.item(_STATUS) == _RUNNING:
+            return k.item(_STEP) * self._dt
+        return self._log.item(k.item(_N_LOG) - 1, _T)
 
     @property
     def seed(self) -> int | None:
