@@ -25,6 +25,7 @@ _EXPORTS = {
     "write_results": "files.results",
     "Result": "simulation.flight",
     "simulate": "simulation.flight",
+    "law": "laws",  # a user's control law (docs/open-loop.md)
     "Simulator": "simulation.stepper",
     "run_campaign": "views.campaign",  # the campaign, with its report written
     "linearize": "analysis.linear",
@@ -41,6 +42,7 @@ __all__ = [
     "__version__",
     "controller_lti",
     "iosystem",
+    "law",
     "linearize",
     "load_results",
     "load_scenario",
@@ -55,6 +57,7 @@ if TYPE_CHECKING:
     from rlv_takeoff.analysis.lti import controller_lti
     from rlv_takeoff.config import ConfigError, Scenario, Vehicle, load_scenario, load_vehicle
     from rlv_takeoff.files.results import RunResults, load_results, write_results
+    from rlv_takeoff.laws import law
     from rlv_takeoff.simulation.flight import Result, simulate
     from rlv_takeoff.views.campaign import run_campaign
 

@@ -6,6 +6,7 @@ a code the core does not wire ends the run with status ``unknown_law``."""
 import subprocess
 import sys
 import typing
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -27,13 +28,22 @@ CODES = {"pitch": lay.Pitch, "lateral": lay.Lateral}
 PAPER = {"pitch": "impc", "lateral": "mpc"}
 FIELD = {"pitch": lay.Par.pitch_ctrl, "lateral": lay.Par.lat_ctrl}
 IDS = [f"{c.plane}-{c.name}" for c in REGISTRY]
+EXAMPLES = Path(__file__).parents[2] / "examples"
+# the laws of the ``USER`` codes: the examples' (docs/open-loop.md); the lateral one is the
+# built-in PID's twin, so it flies here with another K_beta to leave a trace of its own
+USER = {
+    "pitch": f"{EXAMPLES / 'own_pitch_law.py'}:pd",
+    "lateral": f"{EXAMPLES / 'laws' / 'lateral_pid.py'}:lateral_pid",
+}
+USER_PARAMS = {"pitch": {}, "lateral": {"K_beta": 0.6}}
 
 
 def _flying(c):
     """The crosswind case (the lateral laws have work to do) flown by ``c`` with the paper's
-    law in the other plane."""
+    law in the other plane (a user code by the example's law)."""
     sc, vehicle = load_scenario("crosswind")
-    laws = {**PAPER, c.plane: c.name}
+    user = {**USER, "params": USER_PARAMS[c.plane] if not c.builtin else {}}
+    laws = {**PAPER, c.plane: c.name, "user": user}
     return validate_scenario(override(sc, control=laws), vehicle)
 
 
@@ -63,7 +73,9 @@ def test_the_scenario_accepts_exactly_the_registered_names():
         for name in names:
             assert (
                 getattr(
-                    validate_scenario(override(sc, control={plane: name}), vehicle)[0].control,
+                    validate_scenario(override(sc, control={plane: name, "user": USER}), vehicle)[
+                        0
+                    ].control,
                     plane,
                 )
                 == name
@@ -140,8 +152,9 @@ def test_each_law_with_gains_has_an_lti_form_in_the_analysis(runs, c):
 def test_the_comparison_pairs_every_registered_law_with_the_paper():
     pairs = {(pair.pitch, pair.lateral) for pair in controllers()}
     expected = {(PAPER["pitch"], PAPER["lateral"])}
-    expected |= {(c.name, PAPER["lateral"]) for c in registered("pitch")}
-    expected |= {(PAPER["pitch"], c.name) for c in registered("lateral")}
+    expected |= {(c.name, PAPER["lateral"]) for c in registered("pitch") if c.builtin}
+    expected |= {(PAPER["pitch"], c.name) for c in registered("lateral") if c.builtin}
+    assert {c.name for c in REGISTRY if not c.builtin} == {"user"}
     assert pairs == expected and len(controllers()) == len(expected)
 
 

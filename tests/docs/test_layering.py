@@ -20,6 +20,7 @@ FLOORS = {
     "scenarios": 5,
     "design": 6,
     "simulation": 7,
+    "laws": 7,  # the users' names for their own control laws (docs/open-loop.md)
     "analysis": 8,
     "files": 9,
     "studies": 10,

@@ -15,6 +15,7 @@ from rlv_takeoff.config.consistency import check_faults, initial_phase
 from rlv_takeoff.config.errors import ConfigError
 from rlv_takeoff.config.keys import nest
 from rlv_takeoff.config.scenario import Scenario
+from rlv_takeoff.config.user import absolute
 from rlv_takeoff.config.vehicle import Vehicle, VehicleSpec, vehicle_table
 
 DEFAULT_VEHICLE = "defaults/vehicle.toml"
@@ -114,11 +115,14 @@ def load_scenario(
     ``overrides`` (a mapping or (key, value) pairs, e.g. ``{"uncertainty.lift": 0.9}``) laid
     over the file before it is validated; errors name the overrides ``via`` (the CLI: "--set").
     A vehicle path in the file is taken from the file's folder, one in an override from the
-    current folder; the Scenario keeps it absolute."""
+    current folder; the Scenario keeps it absolute. So is a user law's file
+    (``control.user.pitch``, ``control.user.lateral``)."""
     data, origin = _scenario_data(str(source), ())
     pairs = _pairs(overrides, via)
     for key, value in pairs:
         data = merge_tables(_vehicle_base(data), nest({key: value}))
+    if pairs:
+        data = _law_files(data, Path.cwd())
     if pairs:
         origin += f" with {via} " + ", ".join(f"{k}={v!r}" for k, v in pairs)
     return _checked(Scenario.checked(_vehicle_base(data), origin), None, origin)
@@ -168,6 +172,20 @@ def _vehicle_base(data: dict[str, Any], base_dir: Path | None = None) -> dict[st
     return {**data, "vehicle": table}
 
 
+def _law_files(data: dict[str, Any], folder: Path) -> dict[str, Any]:
+    """``data`` with the relative file paths of its user laws taken from ``folder``."""
+    user = data.get("control", {}).get("user") if isinstance(data.get("control"), dict) else None
+    if not isinstance(user, dict):
+        return data
+    user = {
+        plane: absolute(ref, folder)
+        if plane in ("pitch", "lateral") and isinstance(ref, str)
+        else ref
+        for plane, ref in user.items()
+    }
+    return {**data, "control": {**data["control"], "user": user}}
+
+
 def _pairs(overrides: Overrides, via: str) -> list[tuple[str, Any]]:
     items = overrides.items() if isinstance(overrides, Mapping) else overrides
     pairs = []
@@ -188,6 +206,8 @@ def _scenario_data(source: str, chain: tuple[str, ...]) -> tuple[dict[str, Any],
     ``name`` is named after itself. ``chain``: the files on the way here (a loop is refused)."""
     text, origin, base_dir = builtin_or_file(source, SCENARIOS_PACKAGE, "scenario")
     data = _vehicle_base(_read_toml(text, origin), base_dir)
+    if base_dir is not None:
+        data = _law_files(data, base_dir)
     base = data.pop("base", None)
     if base is None:
         return data, origin

@@ -17,6 +17,7 @@ from pydantic import (
 )
 
 from rlv_takeoff.config.base import Multiplier, NonNeg, Ordered, Pos, Strict, Unit
+from rlv_takeoff.config.user import LAW_FORMS, UserLaws
 from rlv_takeoff.config.vehicle import VehicleSpec, vehicle_table
 from rlv_takeoff.core.layout import SHOWN, Pitch, Sens
 from rlv_takeoff.core.layout import Lateral as LateralCode
@@ -189,6 +190,16 @@ class Control(Strict):
     throttle: ThrottleSchedule = ThrottleSchedule()
     elevator: ElevatorSchedule = ElevatorSchedule()
     pitch_hold: PitchHold = PitchHold()
+    user: UserLaws = UserLaws()
+
+    @model_validator(mode="after")
+    def _user_law_named(self) -> Control:
+        for plane in ("pitch", "lateral"):
+            if getattr(self, plane) == "user" and getattr(self.user, plane) is None:
+                raise ValueError(
+                    f'{plane} = "user" needs control.user.{plane}, the law: {LAW_FORMS}'
+                )
+        return self
 
 
 class NominalDesign(Strict):

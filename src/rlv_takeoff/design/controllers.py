@@ -33,6 +33,12 @@ class ControllerSpec:
     lti: Callable[[RunPoint], Any] | None
 
     @property
+    def builtin(self) -> bool:
+        """A law of the core, not the user's (``USER``: a law through the ABI of
+        ``core.gnc.user``, found by the scenario's ``control.user``, docs/open-loop.md)."""
+        return self.code.name != "USER"
+
+    @property
     def name(self) -> str:
         """The scenario's value (``control.pitch`` or ``control.lateral``)."""
         return self.code.name.lower()
@@ -57,6 +63,9 @@ REGISTRY: tuple[ControllerSpec, ...] = (
     ControllerSpec(lay.Lateral.MPC, "lateral", None, forms.lateral_mpc),
     ControllerSpec(lay.Lateral.PID, "lateral", bl.design_lateral_pid, forms.lateral_pid),
     ControllerSpec(lay.Lateral.LQR, "lateral", bl.design_lateral_lqr, forms.lateral_lqr),
+    # the user's laws ([control.user], found by ``flown_laws``): no gain design, no LTI form
+    ControllerSpec(lay.Pitch.USER, None, None, None),
+    ControllerSpec(lay.Lateral.USER, None, None, None),
 )
 
 

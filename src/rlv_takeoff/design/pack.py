@@ -19,6 +19,7 @@ from rlv_takeoff.core import layout as lay
 from rlv_takeoff.core.plant.frames import quat_from_euler
 from rlv_takeoff.core.plant.gear import ANTISKID_EFFICIENCY, KT, WET_BRAKING
 from rlv_takeoff.design.controllers import flown
+from rlv_takeoff.design.flown_laws import NO_USER_LAWS, FlownLaws
 from rlv_takeoff.design.gains import (
     constrained_mpc,
     mpc_first_row,
@@ -131,11 +132,6 @@ def _failures(s: Scenario, v: Vehicle, V_R: float) -> dict[str, float]:
     return out
 
 
-def _user_laws() -> dict[str, float]:
-    """The user laws' offsets and sizes (none yet) and their generator's seed."""
-    return {m.name: 0.0 for m in lay.Par if m.name.startswith("user_")}
-
-
 def _params(
     s: Scenario,
     v: Vehicle,
@@ -164,8 +160,9 @@ def _params(
         **_tail_geometry(v, s.guidance.tail_margin_m),
         "zeta_V": second_order(1.0, s.guidance.speed.overshoot_pct)[1],
         "zeta_H": second_order(1.0, s.guidance.height.overshoot_pct)[1],
+        "user_lat_surfaces": float(s.control.user.lateral_outputs == "surfaces"),
+        "user_seed": float(s.control.user.seed),
         **tables,
-        **_user_laws(),
     }
     missing = [m.name for m in lay.Par if m.key is None and m.name not in computed]
     if missing:  # a layout name without a value is a programming error, not a user one
@@ -198,13 +195,13 @@ def _sensor_coefficients(s: Scenario) -> np.ndarray:
 
 
 def _tables(
-    s: Scenario, nominal: Nominal | None, schedules: Schedules | None
+    s: Scenario, nominal: Nominal | None, schedules: Schedules | None, laws: FlownLaws
 ) -> tuple[np.ndarray, dict[str, float]]:
     """One flat table array: the schedules (breakpoints, then values), the turbulence normals,
     the MPC first row, the nominal columns, the constrained MPC's tables (``cmpc`` only), the
-    baseline laws' gain tables and the sensors' coefficients and standard normals; the
-    parameters hold their offsets and lengths (and whether the sensors are on, their longest
-    latency)."""
+    baseline laws' gain tables, the sensors' coefficients and standard normals and the user
+    laws' parameters and initial memory; the parameters hold their offsets and lengths (and
+    whether the sensors are on, their longest latency)."""
     parts: list[np.ndarray] = []
     offsets: dict[str, float] = {}
     n = 0
@@ -257,6 +254,9 @@ def _tables(
     # The rows fill in order, so a longer run draws the same first rows.
     rows = int(s.run.t_end_s / s.control.period_s) + 2 if sensing else 0
     put("rand", np.random.default_rng(s.sensors.seed).standard_normal((rows, 2 * lay.N_S)), rows)
+    for plane, prm, mem in zip(("pitch", "lat"), laws.prm, laws.mem, strict=True):
+        put(f"user_{plane}_prm", prm, prm.size)
+        put(f"user_{plane}_mem", mem, mem.size)
     return np.concatenate(parts), offsets
 
 
@@ -264,6 +264,11 @@ def baseline_laws(s: Scenario) -> bool:
     """Whether ``s`` flies a law whose gain tables are designed on the nominal (a registered
     design: the baseline laws, ``schedules``)."""
     return any(c.design is not None for c in flown(s))
+
+
+def sets_user_laws(s: Scenario) -> bool:
+    """Whether ``s`` sets a channel to a user law (``control.user``)."""
+    return "user" in (s.control.pitch, s.control.lateral)
 
 
 def _initial(s: Scenario, v: Vehicle) -> tuple[np.ndarray, np.ndarray]:
@@ -300,6 +305,7 @@ def pack(
     vehicle: Vehicle,
     nominal: Nominal | None = None,
     schedules: Schedules | None = None,
+    laws: FlownLaws = NO_USER_LAWS,
 ) -> Packed:
     """The arrays of one run.
 
@@ -312,6 +318,8 @@ def pack(
     schedules : Schedules, optional
         The gain tables of the baseline laws (``schedules.cached_schedules``); a closed loop
         that flies one needs them.
+    laws : FlownLaws, optional
+        The user laws (``flown_laws.flown_laws``); a closed loop that flies one needs them.
 
     Returns
     -------
@@ -325,10 +333,12 @@ def pack(
         raise ValueError("the closed loop needs a nominal trajectory (nominal.design_nominal)")
     if scenario.control.mode == "closed-loop" and schedules is None and baseline_laws(scenario):
         raise ValueError("a baseline law needs its gain tables (schedules.cached_schedules)")
+    if scenario.control.mode == "closed-loop" and sets_user_laws(scenario) and not laws.flying:
+        raise ValueError("a user law needs its laws (flown_laws.flown_laws)")
     # one BLAS thread: the last bits of a multithreaded solve or product depend on the thread
     # count, and a run must give the same bits in any process (a campaign's rerun, the CLI)
     with threadpool_limits(limits=1, user_api="blas"):
-        tab, offsets = _tables(scenario, nominal, schedules)
+        tab, offsets = _tables(scenario, nominal, schedules, laws)
     p = _params(scenario, vehicle, offsets, nominal)
     x0, d0 = _initial(scenario, vehicle)
     return Packed(p=p, tab=tab, x0=x0, d0=d0)

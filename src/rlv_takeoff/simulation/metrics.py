@@ -30,7 +30,9 @@ from rlv_takeoff.core.layout import (
 from rlv_takeoff.core.layout.state import FAILURES
 
 # statuses that cut a run short: what a run that is not a takeoff can fail by
-ABORTED = ("non_finite_state", "log_full", "unknown_law")
+# a user law ended it (docs/open-loop.md): it failed, gave a command not finite, or raised
+USER_LAW_FAILURES = ("user_law_failed", "user_law_non_finite", "user_law_error")
+ABORTED = ("non_finite_state", "log_full", "unknown_law", *USER_LAW_FAILURES)
 DESIGN_FAILED = "nominal_design_failed"
 # the log's decision column: a core/layout.py Decision, by name (none before a failure)
 DECISIONS = {d.value: d.name.lower() for d in Decision if d != Decision.NONE}

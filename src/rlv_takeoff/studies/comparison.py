@@ -51,14 +51,19 @@ class Controller:
 
 
 def controllers() -> tuple[Controller, ...]:
-    """The paper's pair, then every other registered pitch law with the paper's lateral law,
-    then every other lateral law with the paper's pitch law (``design.controllers``)."""
+    """The paper's pair, then every other built-in pitch law with the paper's lateral law,
+    then every other built-in lateral law with the paper's pitch law (``design.controllers``;
+    a user's law is not the comparison's to fly)."""
     paper = Controller(*PAPER_LAWS)
     pitch = [
-        Controller(c.name, paper.lateral) for c in registered("pitch") if c.name != paper.pitch
+        Controller(c.name, paper.lateral)
+        for c in registered("pitch")
+        if c.name != paper.pitch and c.builtin
     ]
     lateral = [
-        Controller(paper.pitch, c.name) for c in registered("lateral") if c.name != paper.lateral
+        Controller(paper.pitch, c.name)
+        for c in registered("lateral")
+        if c.name != paper.lateral and c.builtin
     ]
     return (paper, *pitch, *lateral)
 
