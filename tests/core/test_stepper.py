@@ -15,11 +15,27 @@ import pytest
 from helpers import scenario
 from rlv_takeoff import Simulator, load_scenario, simulate
 from rlv_takeoff.core import layout as lay
+from rlv_takeoff.core.entry import UserLawError
 from rlv_takeoff.design.nominal import DesignError
-from rlv_takeoff.simulation.stepper import COMMANDS, stream_seeds
+from rlv_takeoff.laws import Out, Ref, Sig, law, names, uniform
+from rlv_takeoff.simulation.stepper import COMMANDS, commands_markdown, stream_seeds
 
 ROOT = Path(__file__).parents[2]
 FOUR = ["nominal", "crosswind", "turbulence-moderate", "engine-out-before-v1"]
+P, M = names(t_raise=1e9), names(draw=0.0)
+
+
+@law(params=P, memory=M)
+def noisy_pd(t, sig, ref, prm, mem, rng, out):
+    """A PD law on the alpha error, dithered by its generator; it raises after ``t_raise``."""
+    if t > prm[P.t_raise]:
+        raise ValueError("the law gave up")
+    mem[M.draw] = uniform(rng)
+    e = sig[Sig.alpha] - ref[Ref.alpha_cmd]
+    e_dot = sig[Sig.omega_z] - sig[Sig.theta_dot] - ref[Ref.alpha_nom_rate]
+    dither = 1e-4 * (mem[M.draw] - 0.5)
+    out[Out.delta_e_cmd] = ref[Ref.delta_e_nom] + 2.0 * e + 0.4 * e_dot + dither
+    return 0
 
 
 @pytest.fixture(scope="module")
@@ -237,6 +253,47 @@ def test_mistakes_are_clear_errors(sims):
     base, _ = load_scenario("nominal")
     with pytest.raises(DesignError, match=r"nominal cannot be designed .*no run to step"):
         Simulator(scenario(base, nominal={"V_R_mps": 10.0}))
+
+
+def test_a_user_law_steps_saves_and_restores_as_simulate_flies_it():
+    whole = simulate("nominal", pitch_law=noisy_pd)
+    sim = Simulator("nominal", pitch_law=noisy_pd)
+    fly_to(sim, 35.0)  # the pitch law flies from the rotation on (26.4 s)
+    saved = pickle.loads(pickle.dumps(sim.state()))
+    assert_same(fly_out(sim), whole)
+    assert "user_draw" in whole.columns and np.ptp(whole.column("user_draw")) > 0.5
+    sim.restore(saved)  # the law's memory and generator with the rest
+    assert_same(fly_out(sim, (3,)), whole)
+
+    def drawn(seed):
+        sim.reset(seed)
+        fly_to(sim, 30.0)
+        return sim.x.copy()
+
+    assert np.array_equal(drawn(1), drawn(1)) and not np.array_equal(drawn(1), drawn(2))
+    assert sim.scenario.control.user.seed == stream_seeds(2)[2]
+
+
+def test_a_user_law_that_raises_ends_the_stepped_run_as_simulate_s():
+    base, _ = load_scenario("nominal")
+    gives_up = scenario(base, control={"user": {"params": {"t_raise": 30.0}}})
+    whole = simulate(gives_up, pitch_law=noisy_pd)
+    sim = Simulator(gives_up, pitch_law=noisy_pd)
+    with pytest.raises(UserLawError, match="ValueError: the law gave up"):
+        fly_out(sim)
+    assert sim.done and sim.status == whole.status == "user_law_error"
+    assert_same(sim.result(), whole)
+    assert "the law gave up" in sim.result().metrics["failure_reason"]
+    with pytest.raises(RuntimeError, match="the run has ended"):
+        sim.step()
+
+
+def test_the_docs_table_of_commands_is_the_generated_one():
+    text = (ROOT / "docs" / "open-loop.md").read_text()
+    block = text.split("<!-- generated from simulation/stepper: COMMANDS -->\n")[1]
+    assert block.split("\n<!-- end")[0] == commands_markdown(), (
+        "docs/open-loop.md is out of date: its table of commands is commands_markdown()"
+    )
 
 
 def test_every_command_name_is_a_control_command():

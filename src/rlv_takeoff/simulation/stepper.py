@@ -21,7 +21,7 @@ from rlv_takeoff.core import layout as lay
 from rlv_takeoff.core.entry import (
     EVENTS_MAX,
     NO_COMMANDS,
-    NO_LAWS,
+    UserLawError,
     announce_compilation,
     interruptible,
     kernels,
@@ -31,6 +31,7 @@ from rlv_takeoff.core.entry import (
 )
 from rlv_takeoff.core.layout.user import Run, Seg
 from rlv_takeoff.core.sim.loop import segments
+from rlv_takeoff.design.flown_laws import flown_laws, with_laws
 from rlv_takeoff.design.nominal import DesignError
 from rlv_takeoff.simulation.flight import Result, prepare, result_of
 
@@ -41,6 +42,17 @@ COMMANDS: dict[str, tuple[int, float]] = {
     **{c.name: (int(c), 1.0) for c in _CONTROLS},
     **{f"{c.name}_deg": (int(c), math.radians(1.0)) for c in _CONTROLS if c.unit == "rad"},
 }
+
+
+def commands_markdown() -> str:
+    """The commands a step may give (``COMMANDS``) as a Markdown table, for the docs."""
+    rows = []
+    for c in _CONTROLS:
+        degrees = f"`{c.name}_deg`" if c.unit == "rad" else "-"
+        rows.append(f"| `{c.name}` | {c.unit} | {c.doc} | {degrees} |")
+    return "\n".join(["| command | unit | meaning | in degrees |", "|---|---|---|---|", *rows])
+
+
 _NAMES = {**{s.name: (0, int(s)) for s in lay.State}, **{a.name: (1, int(a)) for a in lay.Aux}}
 _NAMES.update({c.name: (2, int(c)) for c in lay.Cmd})
 _PHASES = {int(phase): phase for phase in lay.Phase}
@@ -90,7 +102,8 @@ class Observation(Mapping[str, float]):
 class Snapshot:
     """A run at one instant, complete (``Simulator.state``): copies of the loop's arrays (the
     floats ``m``, the integers ``k``, the log rows and the events so far), the seed of its
-    random streams and the identity of the run it belongs to. Opaque; it pickles."""
+    random streams, what a user law raised if one ended the run, and the identity of the run
+    it belongs to. Opaque; it pickles."""
 
     identity: str
     scenario: str
@@ -99,6 +112,7 @@ class Snapshot:
     k: np.ndarray
     log: np.ndarray
     events: np.ndarray
+    raised: str | None = None
 
 
 def stream_seeds(seed: int) -> tuple[int, int, int]:
@@ -111,16 +125,14 @@ def stream_seeds(seed: int) -> tuple[int, int, int]:
 
 
 def _seeded(scenario: Scenario, seed: int) -> Scenario:
-    """``scenario`` with its random streams drawn from ``seed`` (``stream_seeds``); the user
-    laws' seed only where the configuration has one."""
+    """``scenario`` with its random streams drawn from ``seed`` (``stream_seeds``)."""
     turbulence, sensors, user = stream_seeds(seed)
-    sections: dict[str, dict[str, object]] = {
-        "wind": {"turbulence_seed": turbulence},
-        "sensors": {"seed": sensors},
-    }
-    if hasattr(getattr(scenario.control, "user", None), "seed"):
-        sections["control"] = {"user": {"seed": user}}
-    return override(scenario, **sections)
+    return override(
+        scenario,
+        wind={"turbulence_seed": turbulence},
+        sensors={"seed": sensors},
+        control={"user": {"seed": user}},
+    )
 
 
 class Simulator:
@@ -137,11 +149,13 @@ class Simulator:
         As ``simulate`` takes it: a scenario object, a built-in name or a TOML file.
     vehicle : Vehicle, optional
         The vehicle; by default the scenario's own.
+    pitch_law, lateral_law : optional
+        A user law flying the channel, as ``simulate`` takes them (docs/open-loop.md).
 
     Raises
     ------
     ConfigError
-        The scenario is not valid (the key named).
+        The scenario is not valid (the key named), or a user law cannot fly (``LawError``).
     DesignError
         Its nominal trajectory cannot be designed (``simulate`` gives a Result with the
         status ``nominal_design_failed`` instead): there is no run to step.
@@ -152,18 +166,28 @@ class Simulator:
     the binding of the loop to the laws (a few seconds, once).
     """
 
-    def __init__(self, scenario: Scenario | str | Path, vehicle: Vehicle | None = None) -> None:
+    def __init__(
+        self,
+        scenario: Scenario | str | Path,
+        vehicle: Vehicle | None = None,
+        *,
+        pitch_law: object = None,
+        lateral_law: object = None,
+    ) -> None:
         if not isinstance(scenario, Scenario):
             scenario, loaded = load_scenario(scenario)
             vehicle = vehicle or loaded
-        self._base, self._vehicle = validate_scenario(scenario, vehicle)
+        given = {"pitch": pitch_law, "lateral": lateral_law}
+        self._base, self._vehicle = validate_scenario(with_laws(scenario, given), vehicle)
         announce_compilation()
+        self._flown = flown_laws(self._base, given)
         digest = hashlib.sha256(self._base.model_dump_json().encode())
         digest.update(self._vehicle.model_dump_json().encode())
-        self._identity = digest.hexdigest()
-        self._laws = NO_LAWS
+        self._identity = digest.hexdigest()  # the laws are named in the scenario
+        self._laws = self._flown.functions
         self._start = kernels()[0]
         self._advance = stepper(self._laws)
+        self._raised: str | None = None
         self._load(None)
         self._allocate()
         self.reset()
@@ -173,7 +197,7 @@ class Simulator:
         from another seed's in their random numbers alone, not in their sizes."""
         scenario = self._base if seed is None else _seeded(self._base, seed)
         try:
-            packed, nominal, schedules = prepare(scenario, self._vehicle)
+            packed, nominal, schedules = prepare(scenario, self._vehicle, self._flown)
         except DesignError as exc:
             raise DesignError(
                 f"scenario '{self._base.name}': its nominal cannot be designed ({exc}), so "
@@ -189,7 +213,7 @@ class Simulator:
         n_m, n_k = state_size(p)
         self._m, self._k = np.empty(n_m), np.empty(n_k, np.int64)
         # the room ``run_packed`` ends with, at most: the run it flies, whatever room it needs
-        self._log = np.empty((log_rows(p, EVENTS_MAX), lay.N_L))
+        self._log = np.empty((log_rows(p, EVENTS_MAX), lay.N_L + self._flown.columns))
         self._events = np.empty((EVENTS_MAX, lay.N_EV_COL))
         self._o = o = segments(p)
         self.x, self.aux, self.u = self._view(Seg.x), self._view(Seg.aux), self._view(Seg.u)
@@ -214,6 +238,7 @@ class Simulator:
             self._load(seed)
         packed = self._packed
         arrays = (self._p, self._tab, self._m, self._k, self._log, self._events)
+        self._raised = None
         self._start(packed.x0, packed.d0, *arrays, *self._laws, NO_COMMANDS)
         return self.observation
 
@@ -221,7 +246,9 @@ class Simulator:
         """Fly ``n_ticks`` control ticks on (fewer if the run ends on the way), with
         ``commands`` (name: value, SI and radians, or degrees for a ``*_deg`` name; the names of
         ``COMMANDS``) in place of the laws' own at each of them; NaN leaves a channel to its
-        law. Returns the observation. ``RuntimeError`` once the run has ended."""
+        law. Returns the observation. ``RuntimeError`` once the run has ended; a user law's
+        exception ends the run (``user_law_error``, as ``simulate``'s) and is raised again as
+        a ``UserLawError``."""
         k = self._k
         if k.item(_STATUS) != _RUNNING:  # ``item``: numpy's scalars are slow on this path
             raise RuntimeError(
@@ -235,6 +262,14 @@ class Simulator:
         except SystemError:
             with interruptible():  # a Ctrl-C in the compiled call is a KeyboardInterrupt
                 raise
+        except Exception as exc:  # a user law's: nothing else of the core raises
+            if not self._flown.flying:
+                raise
+            k[_STATUS] = lay.Status.user_law_error  # the core kept where the run was
+            rows, events = self._log[: k[_N_LOG]].copy(), self._events[: k[_N_EV]].copy()
+            error = UserLawError(exc, rows, events, self._stats.copy())
+            self._raised = str(error)
+            raise error from exc
         return self.observation
 
     def _given(self, commands: Mapping[str, float]) -> np.ndarray:
@@ -309,8 +344,9 @@ class Simulator:
             int(self._k[_STATUS]),
             self._stats.copy(),
         )
+        at = (self._scenario, self._vehicle, self._packed)
         return result_of(
-            self._scenario, self._vehicle, self._packed, flown, self._nominal, self._schedules
+            *at, flown, self._nominal, self._schedules, laws=self._flown, raised=self._raised
         )
 
     def state(self) -> Snapshot:
@@ -324,6 +360,7 @@ class Simulator:
             self._k.copy(),
             self._log[: min(int(self._k[_N_LOG]) + 1, self._log.shape[0])].copy(),
             self._events[: self._k[_N_EV]].copy(),
+            self._raised,
         )
 
     def restore(self, snapshot: Snapshot) -> Observation:
@@ -346,6 +383,7 @@ class Simulator:
         self._k[:] = snapshot.k
         self._log[: len(snapshot.log)] = snapshot.log
         self._events[: len(snapshot.events)] = snapshot.events
+        self._raised = snapshot.raised
         return self.observation
 
     def __repr__(self) -> str:
