@@ -240,6 +240,8 @@ def test_mistakes_are_clear_errors(sims):
         sim.step(1, {"delta_e": 0.0})
     with pytest.raises(TypeError):
         sim.step(1.5)
+    with pytest.raises(ValueError, match="n_ticks = 0: a step flies one tick or more"):
+        sim.step(0)
     saved = sim.state()
     fly_out(sim, (1000,))
     with pytest.raises(RuntimeError, match=r"the run has ended \(safe_altitude at t = 93\.199"):
@@ -251,6 +253,9 @@ def test_mistakes_are_clear_errors(sims):
     with pytest.raises(ValueError, match=r"not a Simulator\.state\(\)"):
         sim.restore({"m": saved.m})
     base, _ = load_scenario("nominal")
+    heavier = Simulator(scenario(base, uncertainty={"mass": 1.01}))
+    with pytest.raises(ValueError, match=r"of another run \(a key, the vehicle or a user law"):
+        heavier.restore(saved)
     with pytest.raises(DesignError, match=r"nominal cannot be designed .*no run to step"):
         Simulator(scenario(base, nominal={"V_R_mps": 10.0}))
 

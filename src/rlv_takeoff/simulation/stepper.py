@@ -208,7 +208,7 @@ class Simulator:
         self._p, self._tab = packed.p, packed.tab
 
     def _allocate(self) -> None:
-        """The state, the recorder and the views of the run (``_load``)."""
+        """The state, the recorder and the views of the run ``_load`` packed."""
         p = self._p
         n_m, n_k = state_size(p)
         self._m, self._k = np.empty(n_m), np.empty(n_k, np.int64)
@@ -239,7 +239,10 @@ class Simulator:
         packed = self._packed
         arrays = (self._p, self._tab, self._m, self._k, self._log, self._events)
         self._raised = None
-        self._start(packed.x0, packed.d0, *arrays, *self._laws, NO_COMMANDS)
+        try:
+            self._start(packed.x0, packed.d0, *arrays, *self._laws, NO_COMMANDS)
+        except Exception as exc:  # a user law's, at the first tick
+            self._law_raised(exc)
         return self.observation
 
     def step(self, n_ticks: int = 1, commands: Mapping[str, float] | None = None) -> Observation:
@@ -255,22 +258,32 @@ class Simulator:
                 f"the run has ended ({self.status} at t = {self.t_s:g} s): reset() or "
                 "restore() before step()"
             )
+        n = operator.index(n_ticks)
+        if n < 1:
+            raise ValueError(f"n_ticks = {n}: a step flies one tick or more")
         given = NO_COMMANDS if commands is None else self._given(commands)
-        i_stop = k.item(_STEP) + operator.index(n_ticks) * self._n_ctrl
+        i_stop = k.item(_STEP) + n * self._n_ctrl
         try:
             self._advance(self._m, k, self._p, self._tab, self._log, self._events, given, i_stop)
         except SystemError:
             with interruptible():  # a Ctrl-C in the compiled call is a KeyboardInterrupt
                 raise
-        except Exception as exc:  # a user law's: nothing else of the core raises
-            if not self._flown.flying:
-                raise
-            k[_STATUS] = lay.Status.user_law_error  # the core kept where the run was
-            rows, events = self._log[: k[_N_LOG]].copy(), self._events[: k[_N_EV]].copy()
-            error = UserLawError(exc, rows, events, self._stats.copy())
-            self._raised = str(error)
-            raise error from exc
+        except Exception as exc:
+            self._law_raised(exc)
         return self.observation
+
+    def _law_raised(self, exc: Exception) -> None:
+        """A user law raised ``exc`` (nothing else of the core raises): the run ends there,
+        with the status ``user_law_error`` and what it flew (as ``simulate``'s), and the
+        exception is raised again as a ``UserLawError``."""
+        if not self._flown.flying:
+            raise exc
+        k = self._k
+        k[_STATUS] = lay.Status.user_law_error  # the core kept where the run was
+        rows, events = self._log[: k[_N_LOG]].copy(), self._events[: k[_N_EV]].copy()
+        error = UserLawError(exc, rows, events, self._stats.copy())
+        self._raised = str(error)
+        raise error from exc
 
     def _given(self, commands: Mapping[str, float]) -> np.ndarray:
         """The commands array of ``commands`` (NaN where none is given)."""
@@ -367,15 +380,16 @@ class Simulator:
         """The run back where ``snapshot`` (``state``) was taken, with its random streams;
         ``ValueError`` for a snapshot of another scenario, vehicle or laws. Returns the
         observation."""
+        name = self._base.name
         if not isinstance(snapshot, Snapshot) or snapshot.identity != self._identity:
-            whose = (
-                f"of scenario '{snapshot.scenario}' (or another vehicle)"
-                if isinstance(snapshot, Snapshot)
-                else f"{type(snapshot).__name__}, not a Simulator.state()"
-            )
+            if not isinstance(snapshot, Snapshot):
+                whose = f"{type(snapshot).__name__}, not a Simulator.state(),"
+            elif snapshot.scenario != name:
+                whose = f"of scenario '{snapshot.scenario}'"
+            else:  # the same name, another configuration
+                whose = "of another run (a key, the vehicle or a user law differs)"
             raise ValueError(
-                f"cannot restore a snapshot {whose} into a Simulator of scenario "
-                f"'{self._base.name}'"
+                f"cannot restore a snapshot {whose} into a Simulator of scenario '{name}'"
             )
         if snapshot.seed != self._seed:
             self._load(snapshot.seed)
