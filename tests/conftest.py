@@ -11,7 +11,7 @@ def vehicle():
 
 # The layer folders whose tests fly the compiled core; the others (config, files_cli, docs) are
 # the shell's, and a test of theirs that flies is marked ``compiled`` where it is written.
-COMPILED_FOLDERS = {"core", "verification", "control", "studies", "regression"}
+COMPILED_FOLDERS = {"core", "verification", "control", "studies", "regression", "envs"}
 
 
 def pytest_collection_modifyitems(items):

@@ -21,12 +21,13 @@ FLOORS = {
     "design": 6,
     "simulation": 7,
     "laws": 7,  # the users' names for their own control laws (docs/open-loop.md)
-    "analysis": 8,
-    "files": 9,
-    "studies": 10,
-    "views": 11,
-    "cli": 12,
-    "_entry": 13,
+    "envs": 8,  # the Gymnasium environments, the one package that imports gymnasium
+    "analysis": 9,
+    "files": 10,
+    "studies": 11,
+    "views": 12,
+    "cli": 13,
+    "_entry": 14,
 }
 
 
@@ -135,8 +136,8 @@ def test_an_upward_import_and_a_circle_are_found(tmp_path):
     (src / "studies" / "study.py").write_text("from ..views.page import draw\n")  # relative
     edges = graph(src)
     assert upward(edges) == [
-        "rlv_takeoff.config.models (floor 5) -> rlv_takeoff.views.page (floor 11)",
-        "rlv_takeoff.studies.study (floor 10) -> rlv_takeoff.views.page (floor 11)",
+        "rlv_takeoff.config.models (floor 5) -> rlv_takeoff.views.page (floor 12)",
+        "rlv_takeoff.studies.study (floor 11) -> rlv_takeoff.views.page (floor 12)",
     ]
     assert circles(edges) == [
         ["rlv_takeoff.views.page", "rlv_takeoff.studies.study", "rlv_takeoff.views.page"]
