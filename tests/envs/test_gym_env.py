@@ -199,3 +199,12 @@ def test_gymnasium_is_imported_by_the_envs_package_alone():
             if any(n.split(".")[0] in ("gymnasium", "stable_baselines3") for n in names):
                 importing.append(path.relative_to(src).as_posix())
     assert importing and all(p.startswith("envs/") for p in importing), importing
+
+
+def test_the_docs_tables_are_the_code_s():
+    from rlv_takeoff.envs import dispersion, observation
+
+    text = (ROOT / "docs" / "open-loop.md").read_text()
+    for name, table in (("observation: Obs", observation), ("dispersion: SPREADS", dispersion)):
+        block = text.split(f"<!-- generated from envs/{name} -->\n")[1].split("\n<!-- end")[0]
+        assert block == table.markdown(), name

@@ -165,3 +165,9 @@ class Dispersal:
         x0[S.q0 : S.q3 + 1] = quat_from_euler(yaw * RAD, self._pitch, self._roll)
         d0[lay.Disc.wind_on] = values["wind.crosswind_mps"] == 0.0 or self._blows_at_start
         return x0, d0
+
+
+def markdown(spreads: Sequence[Spread] = SPREADS) -> str:
+    """The dispersions ``spreads`` as a Markdown table (docs/open-loop.md)."""
+    rows = [f"| `{s.key}` | {s.low:g} | {s.high:g} |" for s in spreads]
+    return "\n".join(["| key | low | high |", "|---|---|---|", *rows])

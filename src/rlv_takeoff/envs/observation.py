@@ -113,10 +113,11 @@ def markdown() -> str:
     """The signals as a Markdown table (docs/open-loop.md)."""
     rows = []
     for s in Obs:
-        shown = s.scale / DEG if s.unit.startswith("rad") else s.scale
-        unit = s.unit.replace("rad", "deg") if s.unit.startswith("rad") else s.unit
+        angle = s.unit.startswith("rad")
+        scale = f"{s.scale / DEG:g} {s.unit.replace('rad', 'deg')}" if angle else f"{s.scale:g}"
+        scale += f" {s.unit}" if not angle and s.unit != "-" else ""
         rows.append(
-            f"| {int(s)} | `{s.name}` | {s.unit} | {s.doc} | `{s.source}` | {shown:g} {unit} "
+            f"| {int(s)} | `{s.name}` | {s.unit} | {s.doc} | `{s.source}` | {scale} "
             f"| [{s.low:g}, {s.high:g}] |"
         )
     head = "| # | signal | unit | meaning | source | scale | bounds (scaled) |"

@@ -35,7 +35,7 @@ LIMITS = {
 }
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Task:
     """What the environments of one task fly: the scenario ready for episodes, its arrays, the
     commands of the action (``channels``, indices of ``layout.Cmd``) with their mapping

@@ -100,7 +100,7 @@ class TakeoffVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         """Every copy one control period with its row of ``actions``; a copy whose episode
         ended is reset (``SAME_STEP``)."""
         flights = self._flights
-        actions = np.asarray(actions, np.float64)
+        actions = np.asarray(actions, np.float64).reshape(self.num_envs, -1)
         status = flights.step(actions)
         rewards = self.reward(flights.signals, actions, status)
         terminated, truncated, ended = flights.ended()
