@@ -30,8 +30,8 @@ SATURATION_TOL = 1e-9  # rad: an effector this close to its limit is saturated
 W, ZETA, P_I = 3.0, 0.7, 0.5  # the poles the gains are placed at (design/baseline_gains.py)
 YAW = [W * W + 2.0 * ZETA * W * P_I, 2.0 * ZETA * W + P_I, W * W * P_I]  # k_p, k_d, k_i
 P = names(
-    ground=[0.0, *YAW],  # the runway: one airspeed [m/s], then k_p, k_d, k_i
-    air=[0.0, *YAW, W * W, 2.0 * ZETA * W],  # airborne: then k_pr, k_dr of the roll PD
+    lateral_ground=[0.0, *YAW],  # the runway: one airspeed [m/s], then k_p, k_d, k_i
+    lateral_air=[0.0, *YAW, W * W, 2.0 * ZETA * W],  # airborne: then k_pr, k_dr of the roll PD
     h=0.01,  # the control period [s]
     K_beta=0.3,  # sideslip into the roll channel (lateral.K_beta)
     dr_max=25.0 * RAD,  # the rudder's limit [rad]
@@ -51,7 +51,7 @@ def gain(prm, table, row, V):
 def lateral_pid(t, sig, ref, prm, mem, rng, out):
     """(yaw, roll) angular accelerations [rad/s^2] of the PID lateral law, for the allocation."""
     airborne = ref[Ref.airborne] != 0.0
-    table = P.air if airborne else P.ground
+    table = P.lateral_air if airborne else P.lateral_ground
     V = sig[Sig.V_air]
     e = ref[Ref.y_lat] - ref[Ref.y_lat_cmd]
     kp, kd, ki = gain(prm, table, 1, V), gain(prm, table, 2, V), gain(prm, table, 3, V)
@@ -78,8 +78,8 @@ def params_of(result):
     "pid"``): its designed gain tables, control period, K_beta and effector limits."""
     s, sc, actuators = result.schedules, result.scenario, result.vehicle.actuators
     return {
-        "ground": s.lateral_ground.ravel().tolist(),
-        "air": s.lateral_air.ravel().tolist(),
+        "lateral_ground": s.lateral_ground.ravel().tolist(),
+        "lateral_air": s.lateral_air.ravel().tolist(),
         "h": sc.control.period_s,
         "K_beta": sc.lateral.K_beta,
         "dr_max": actuators.rudder.max_deg * RAD,

@@ -23,8 +23,8 @@ from rlv_takeoff.laws import Out, Ref, Sig, law, names
 N = 8  # airspeeds of each gain table (design/schedules.py: POINTS)
 RAD = math.pi / 180.0  # as the packing converts degrees
 P = names(
-    ground=[0.0] * 4 * N,  # two wheels: N airspeeds [m/s], then N values of k_1, k_2, k_3
-    air=[0.0] * 4 * N,  # airborne, the same
+    pitch_ground=[0.0] * 4 * N,  # two wheels: N airspeeds [m/s], then N values of k_1, k_2, k_3
+    pitch_air=[0.0] * 4 * N,  # airborne, the same
     h=0.01,  # the control period [s]
     de_max=30.0 * RAD,  # the elevator's limit [rad]
 )
@@ -41,7 +41,7 @@ def gain(prm, table, row, V):
 @law(params=P, memory=M)
 def pitch_pid(t, sig, ref, prm, mem, rng, out):
     """Elevator command [rad] of the PID pitch law."""
-    table = P.air if ref[Ref.airborne] != 0.0 else P.ground
+    table = P.pitch_air if ref[Ref.airborne] != 0.0 else P.pitch_ground
     V = sig[Sig.V_air]
     k1, k2, k3 = gain(prm, table, 1, V), gain(prm, table, 2, V), gain(prm, table, 3, V)
     e = sig[Sig.alpha] - ref[Ref.alpha_cmd]
@@ -62,8 +62,8 @@ def params_of(result):
     s = result.schedules
     assert s.pitch_ground.shape == s.pitch_air.shape == (4, N), "not a pitch PID's tables"
     return {
-        "ground": s.pitch_ground.ravel().tolist(),
-        "air": s.pitch_air.ravel().tolist(),
+        "pitch_ground": s.pitch_ground.ravel().tolist(),
+        "pitch_air": s.pitch_air.ravel().tolist(),
         "h": result.scenario.control.period_s,
         "de_max": result.vehicle.actuators.elevator.max_deg * RAD,
     }

@@ -108,7 +108,11 @@ def flown_by(sc: Scenario) -> str:
     if c.mode == "nominal-program":
         return 'the nominal program (control.mode = "nominal-program")'
     attitude = ", ideal attitude" if c.attitude == "ideal" else ""
-    return f"closed loop, TLC guidance, pitch {c.pitch}, lateral {c.lateral}{attitude}"
+    pitch, lateral = (
+        f"user {getattr(c.user, plane)}" if getattr(c, plane) == "user" else getattr(c, plane)
+        for plane in ("pitch", "lateral")
+    )
+    return f"closed loop, TLC guidance, pitch {pitch}, lateral {lateral}{attitude}"
 
 
 @commands.command()

@@ -5,6 +5,7 @@ scenario by name (a name no flown law declares is an error, one not given its de
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import hashlib
 import importlib
@@ -25,7 +26,14 @@ from rlv_takeoff.config.user import Named, is_file, split_reference
 from rlv_takeoff.core.gnc.user import no_law
 from rlv_takeoff.core.layout.user import LATERAL_ACC, LATERAL_SURFACES, Out
 from rlv_takeoff.design.controllers import PLANES
-from rlv_takeoff.design.user_laws import Law, LawError, Names, as_law, reference_of
+from rlv_takeoff.design.user_laws import (
+    LAW_MODULES,
+    Law,
+    LawError,
+    Names,
+    as_law,
+    reference_of,
+)
 
 EMPTY = np.zeros(0)
 
@@ -160,15 +168,14 @@ def _values(
     values = dict(given)
     for name in values:
         if name not in known:
-            flown = " and ".join(
-                f"{p} law {law.name}" for p, law in zip(PLANES, laws, strict=True) if law
-            )
+            flown = [f"the {p} law {law.name}" for p, law in zip(PLANES, laws, strict=True) if law]
             close = difflib.get_close_matches(name, known, n=3)
             hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
-            declares = ", ".join(sorted(known)) or "none"
+            who = "it declares" if len(flown) == 1 else "they declare"
+            what = "a parameter of" if kind == "params" else "in the memory of"
             raise ConfigError(
-                f"control.user.{kind}.{name}: declared by no law flown ({flown}, which declare "
-                f"{declares}){hint}"
+                f"control.user.{kind}.{name}: not {what} {' nor '.join(flown)} ({who} "
+                f"{', '.join(sorted(known)) or 'none'}){hint}"
             )
     return tuple(_packed(d, values, kind) for d in declared)  # type: ignore[return-value]
 
@@ -218,9 +225,10 @@ def resolve(reference: str, key: str) -> Law:
             raise LawError(f"{said}: {target} has no {part!r}{hint}")
         found = getattr(found, part)
     try:
-        return as_law(found, reference)
-    except LawError as exc:
-        raise LawError(f"{said}: {exc}") from None
+        found = as_law(found, reference)
+    except LawError as exc:  # named once
+        raise LawError(f"{said}: {str(exc).removeprefix(f'law {reference}: ')}") from None
+    return found if found.name == reference else dataclasses.replace(found, name=reference)
 
 
 def _module(name: str, said: str) -> ModuleType:
@@ -248,7 +256,7 @@ def _file_module(target: str, said: str) -> ModuleType:
     stat = path.stat()
     version = (str(path), stat.st_mtime_ns, stat.st_size)
     if version not in _FILES:
-        name = f"rlv_takeoff_law_{hashlib.sha256(str(path).encode()).hexdigest()[:12]}_{path.stem}"
+        name = f"{LAW_MODULES}{hashlib.sha256(str(path).encode()).hexdigest()[:12]}_{path.stem}"
         spec = importlib.util.spec_from_file_location(name, path)
         assert spec is not None and spec.loader is not None
         module = importlib.util.module_from_spec(spec)

@@ -10,7 +10,6 @@ import enum
 import inspect
 import operator
 import re
-import sys
 import weakref
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -28,6 +27,7 @@ from rlv_takeoff.config.user import Value
 from rlv_takeoff.core.gnc.user import SIGNATURE
 
 ARGUMENTS = ("t", "sig", "ref", "prm", "mem", "rng", "out")
+LAW_MODULES = "rlv_takeoff_law_"  # the modules of law files (``flown_laws``): named by their file
 
 
 class LawError(ConfigError):
@@ -126,28 +126,33 @@ def _names(declared: Mapping[str, Any] | type[Names] | None) -> type[Names]:
 
 def reference_of(function: Any) -> str:
     """How a law given from Python is named in its scenario (``control.user.*``): its file's
-    path and name for a script's (``__main__``), else "module:name"."""
+    path and name for a script's (``__main__``) or a law file's, else "module:name"."""
     function = getattr(function, "_pyfunc", None) or getattr(function, "py_func", function)
     module = getattr(function, "__module__", None) or "__main__"
     name = str(getattr(function, "__qualname__", None) or getattr(function, "__name__", "law"))
     if not all(part.isidentifier() for part in name.split(".")):
         name = str(getattr(function, "__name__", "law"))  # a closure's "f.<locals>.g" is "g"
-    main = sys.modules.get(module)
-    where = getattr(main, "__file__", None) if module == "__main__" else None
-    return f"{Path(where).resolve()}:{name}" if where else f"{module}:{name}"
+    code = getattr(function, "__code__", None)
+    where = Path(code.co_filename) if code is not None else None
+    if (module == "__main__" or module.startswith(LAW_MODULES)) and where and where.is_file():
+        return f"{where.resolve()}:{name}"
+    return f"{module}:{name}"
 
 
 def _arity(fn: Callable[..., Any], name: str) -> None:
-    """A ``LawError`` if ``fn`` cannot take the law's seven arguments."""
+    """A ``LawError`` if ``fn`` is no function or cannot take the law's seven arguments."""
+    if isinstance(fn, type) or not callable(fn):
+        raise LawError(f"law {name}: {fn!r} is not a function")
     try:
-        inspect.signature(fn).bind(*ARGUMENTS)
+        signature = inspect.signature(fn)
+    except ValueError:  # no signature to inspect (a builtin): a call says what is wrong
+        return
+    try:
+        signature.bind(*ARGUMENTS)
     except TypeError:
-        n = len(inspect.signature(fn).parameters)
         raise LawError(
-            f"law {name}: takes {n} arguments; a law takes 7: ({', '.join(ARGUMENTS)})"
+            f"law {name}: takes {signature}; a law takes 7 arguments ({', '.join(ARGUMENTS)})"
         ) from None
-    except ValueError:  # no signature to inspect (a builtin): numba says what is wrong
-        pass
 
 
 _ANSI = re.compile(r"\x1b\[[0-9;]*m")
@@ -166,6 +171,20 @@ def _reason(exc: BaseException) -> str:
             lines.append(line)
     said = " ".join(lines) or type(exc).__name__
     return f"{said} ({Path(where.group(1)).name}, line {where.group(2)})" if where else said
+
+
+def shown(signature: Any) -> str:
+    """A numba signature as one writes it: ``int64(float64, float64[::1], ...)``."""
+    if signature is None:
+        return "no signature"
+
+    def one(kind: Any) -> str:
+        if isinstance(kind, numba.types.Array):
+            axes = ", ".join([":"] * (kind.ndim - 1) + ["::1" if kind.layout == "C" else ":"])
+            return f"{kind.dtype}[{axes}]"
+        return str(kind)
+
+    return f"{one(signature.return_type)}({', '.join(one(a) for a in signature.args)})"
 
 
 def _compiled(fn: Callable[..., Any], name: str) -> Any:
@@ -189,15 +208,19 @@ def _checked(fn: Dispatcher | CFunc, name: str) -> Any:
         signature = getattr(fn, "_sig", None)  # what numba compiled it for
         if signature != SIGNATURE:
             raise LawError(
-                f"law {name}: a cfunc of {signature}, not of the law signature {SIGNATURE}"
+                f"law {name}: a cfunc of {shown(signature)}, not of the law signature "
+                f"{shown(SIGNATURE)} (rlv_takeoff.laws.SIGNATURE)"
             )
         return fn
     for args, overload in fn.overloads.items():
         if args == SIGNATURE.args and overload.signature.return_type == SIGNATURE.return_type:
             return fn
     if not getattr(fn, "_can_compile", True):
-        compiled = ", ".join(str(s) for s in fn.nopython_signatures) or "nothing"
-        raise LawError(f"law {name}: compiled for {compiled}, not the law signature {SIGNATURE}")
+        compiled = "; ".join(shown(s) for s in fn.nopython_signatures) or "nothing"
+        raise LawError(
+            f"law {name}: compiled for {compiled}, not the law signature {shown(SIGNATURE)} "
+            "(rlv_takeoff.laws.SIGNATURE)"
+        )
     _arity(fn.py_func, name)
     try:
         fn.compile(SIGNATURE)
@@ -222,7 +245,7 @@ def _python(fn: Callable[..., Any], name: str) -> Any:
                 f"law {name} returned {status!r}: a law returns its status, an integer, 0 to go on"
             ) from None
 
-    @numba.njit(SIGNATURE, cache=False, nogil=True)
+    @numba.njit(SIGNATURE, cache=False)
     def python_law(t, sig, ref, prm, mem, rng, out):
         with numba.objmode(status="int64"):
             status = call(t, sig, ref, prm, mem, rng, out)
@@ -241,11 +264,13 @@ def as_law(given: Any, name: str | None = None) -> Law:
     if isinstance(given, Law):
         return given
     name = name or reference_of(given)
-    if not callable(given):
-        raise LawError(f"law {name}: a {type(given).__name__}, not a function")
-    if given not in _MADE:
+    if isinstance(given, type) or not callable(given):
+        raise LawError(f"law {name}: {given!r} is not a function")
+    made = _MADE.get(given)
+    if made is None:
         if isinstance(given, Dispatcher | CFunc):
-            _MADE[given] = Law(_checked(given, name), name)
+            made = Law(_checked(given, name), name)
         else:
-            _MADE[given] = Law(_python(given, name), name, python=True)
-    return _MADE[given]
+            made = Law(_python(given, name), name, python=True)
+        _MADE[given] = made
+    return made
