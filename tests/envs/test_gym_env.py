@@ -17,7 +17,6 @@ import rlv_takeoff.envs as envs
 from rlv_takeoff.config import load_scenario, override
 from rlv_takeoff.core import layout as lay
 from rlv_takeoff.envs import KEYS, SPREADS, Obs, Spread, TakeoffEnv
-from rlv_takeoff.envs.dispersion import Dispersal
 from rlv_takeoff.envs.task import make_task
 
 ROOT = Path(__file__).parents[2]
@@ -79,6 +78,8 @@ def test_every_dispersion_comes_from_np_random_within_its_bounds():
     a, b = TakeoffEnv("pitch", max_episode_steps=SHORT), TakeoffEnv(max_episode_steps=SHORT)
     first = [a.reset(seed=s)[1] for s in range(20)]
     assert [b.reset(seed=s)[1] for s in range(20)] == first  # two environments, one stream
+    assert np.array_equal(a.reset(seed=9)[0], b.reset(seed=9)[0])
+    assert not np.array_equal(a.reset(seed=9)[0], b.reset(seed=10)[0])  # Y, yaw, mass drawn
     assert set(first[0]) == set(KEYS)
     for spread in SPREADS:
         drawn = [info[spread.key] for info in first]
@@ -88,7 +89,7 @@ def test_every_dispersion_comes_from_np_random_within_its_bounds():
         assert len({info[key] for info in first}) == 20
     # the draws are np_random's: the generator of a seed reproduces them
     rng = np.random.default_rng(7)
-    expected = Dispersal.draw(a.task.dispersal, rng, None)
+    expected = a.task.dispersal.draw(rng, None)
     assert a.reset(seed=7)[1] == expected
     # after a reset without a seed the stream goes on
     assert a.reset()[1] != expected
@@ -159,7 +160,7 @@ def test_the_time_limit_truncates(pitch):
     assert -0.1 < reward < 0.1  # no penalty for the time limit
 
 
-def test_the_reward_is_swappable(pitch):
+def test_the_reward_is_swappable():
     calls = []
 
     def height(signals, actions, status):
