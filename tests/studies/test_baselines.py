@@ -44,7 +44,8 @@ def test_the_controllers_are_every_name_the_keys_take():
     names = [c.name for c in controllers()]
     assert names[0] == "impc/mpc"
     for law in Control.model_fields["pitch"].annotation.__args__:
-        assert any(n.startswith(f"{law}/") for n in names)
+        # every built-in law; "user" names a law of the user's, not the comparison's to fly
+        assert any(n.startswith(f"{law}/") for n in names) == (law != "user"), law
     with pytest.raises(ValueError, match="unknown pid/xyz"):
         select("impc/mpc,pid/xyz")
 
