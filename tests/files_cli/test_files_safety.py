@@ -440,7 +440,7 @@ def test_the_compilation_is_announced_once_when_the_cache_is_empty(tmp_path, mon
     tag = f"py{sys.version_info.major}{sys.version_info.minor}"  # as numba names it
     other = tmp_path / "checkout-other" / "numba-x-y" / "sim_1234"
     other.mkdir(parents=True)
-    (other / f"loop.fly-124.{tag}.nbi").write_bytes(b"")
+    (other / f"loop.advance-124.{tag}.nbi").write_bytes(b"")
     here = tmp_path / "checkout-this" / "numba-x-y"
     here.mkdir(parents=True)
     monkeypatch.setattr(numba.config, "DISABLE_JIT", False)
@@ -459,7 +459,7 @@ def test_no_announcement_when_nothing_is_compiled(tmp_path, monkeypatch, capsys,
     tag = f"py{sys.version_info.major}{sys.version_info.minor}"
     (tmp_path / "sim_abc").mkdir()
     if case != "no jit":
-        (tmp_path / "sim_abc" / f"loop.fly-124.{tag}.nbi").write_bytes(b"")
+        (tmp_path / "sim_abc" / f"loop.advance-124.{tag}.nbi").write_bytes(b"")
     monkeypatch.setattr(kernel, "CACHE_DIR", str(tmp_path))
     monkeypatch.setattr(numba.config, "DISABLE_JIT", case == "no jit")
     kernel.announce_compilation.cache_clear()
@@ -499,7 +499,7 @@ def test_make_clean_removes_only_this_checkouts_compiled_core(tmp_path, monkeypa
         tmp_path / "checkout-other" / "numba-0.68.1-aaaa" / "sim_2",
     ):
         folder.mkdir(parents=True)
-        (folder / "loop.fly-124.py311.nbi").write_bytes(b"16 MB")
+        (folder / "loop.advance-124.py311.nbi").write_bytes(b"16 MB")
     (tmp_path / "notes").mkdir()
     monkeypatch.setattr(kernel, "CACHE_DIR", str(here))
     assert kernel.remove_caches() == [tmp_path / "checkout-this"]
