@@ -353,3 +353,26 @@ def test_a_law_that_cannot_fly_is_one_line_naming_it(tmp_path):
         message = str(info.value)
         assert says in message and "\n" not in message, message
         assert message.startswith("control.user.pitch = "), message
+
+
+P_MODE = names(mode=0.0)
+
+
+@law(params=P_MODE, python=True)
+def python_by_mode(t, sig, ref, prm, mem, rng, out):
+    """From 30 s: flies on (mode 0), raises (1) or fails (2)."""
+    out[Out.delta_e_cmd] = ref[Ref.delta_e_nom]
+    if t > 30.0 and prm[P_MODE.mode] == 1.0:
+        raise RuntimeError("mode 1")
+    return 5 if t > 30.0 and prm[P_MODE.mode] == 2.0 else 0
+
+
+def test_a_python_law_s_exception_belongs_to_its_run_alone():
+    def status(mode):
+        sc = _nominal(control={"user": {"params": {"mode": mode}}})
+        return rt.simulate(*sc, pitch_law=python_by_mode).status
+
+    assert status(1.0) == "user_law_error"
+    assert status(0.0) == "time_limit"  # no exception of the run before
+    assert [status(1.0), status(2.0)] == ["user_law_error", "user_law_failed"]
+    assert python_by_mode.take_raised() is None  # each run took its own

@@ -24,6 +24,7 @@ from rlv_takeoff.config.load import override
 from rlv_takeoff.config.scenario import Scenario
 from rlv_takeoff.config.user import Named, is_file, split_reference
 from rlv_takeoff.core.gnc.user import no_law
+from rlv_takeoff.core.layout import Status
 from rlv_takeoff.core.layout.user import LATERAL_ACC, LATERAL_SURFACES, Out
 from rlv_takeoff.design.controllers import PLANES
 from rlv_takeoff.design.user_laws import (
@@ -81,6 +82,16 @@ class FlownLaws:
         if lateral:
             out += LATERAL_SURFACES if self.surfaces else LATERAL_ACC
         return tuple(out)
+
+    def ended(self, status: int) -> tuple[int, Exception | None]:
+        """The status of a run the core ended with ``status``, and what a Python law raised
+        in it: such a law ends the core's run as ``user_law_failed`` (``user_laws._python``),
+        which is ``user_law_error`` with its exception. Forgets what the laws raised: ask once
+        at the end of a run (and before, to start clean)."""
+        raised = [r for r in (law.take_raised() for law in self.laws if law) if r is not None]
+        if raised and status == Status.user_law_failed:
+            return int(Status.user_law_error), raised[0]
+        return status, None
 
     @property
     def columns(self) -> int:

@@ -12,7 +12,7 @@ import operator
 import re
 import weakref
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, ClassVar, cast
 
@@ -82,17 +82,26 @@ NO_NAMES = names()
 class Law:
     """A user law as the core takes it: ``compiled`` (an njit dispatcher or a cfunc of the law
     signature ``SIGNATURE``), how messages and the scenario name it, the names and defaults of
-    its parameters and memory, and whether it is Python called through ``objmode`` (slow).
-    Calling it calls the compiled law."""
+    its parameters and memory, and whether it is Python called through ``objmode`` (slow),
+    with what it raised since ``take_raised`` was last asked (a Python law's exception ends
+    the run as a failure of the law, ``_python``). Calling it calls the compiled law."""
 
     compiled: Any
     name: str
     params: type[Names] = NO_NAMES
     memory: type[Names] = NO_NAMES
     python: bool = False
+    raised: list[Exception] = field(default_factory=list, repr=False)
 
     def __call__(self, *args: Any) -> int:
         return int(self.compiled(*args))
+
+    def take_raised(self) -> Exception | None:
+        """What the Python law raised since this was last asked (the first, if several), or
+        None; forgotten once taken."""
+        taken = self.raised[:1]
+        self.raised.clear()
+        return taken[0] if taken else None
 
 
 def law(
@@ -110,8 +119,11 @@ def law(
 
     def declare(fn: Callable[..., Any]) -> Law:
         name = reference_of(fn)
-        compiled = _python(fn, name) if python else _compiled(fn, name)
-        return Law(compiled, name, _names(params), _names(memory), python)
+        declared = _names(params), _names(memory)
+        if python:
+            raised: list[Exception] = []
+            return Law(_python(fn, name, raised), name, *declared, True, raised)
+        return Law(_compiled(fn, name), name, *declared)
 
     return declare if function is None else declare(function)
 
@@ -231,19 +243,29 @@ def _checked(fn: Dispatcher | CFunc, name: str) -> Any:
     return fn
 
 
-def _python(fn: Callable[..., Any], name: str) -> Any:
+RAISED = -(2**62)  # the status of a Python law that raised: a failure, the exception kept
+
+
+def _python(fn: Callable[..., Any], name: str, raised: list[Exception]) -> Any:
     """A compiled law of the signature that calls the Python ``fn`` through numba's object
-    mode; what ``fn`` raises ends the run (``core.entry.UserLawError``) as it is."""
+    mode. What ``fn`` raises is put in ``raised`` and ends the run as a failure of the law
+    (``RAISED``), which the shell reports as the exception (``FlownLaws.ended``): an
+    exception through the compiled loop would leak its arrays (3.5 MB a run of ``nominal``)."""
     _arity(fn, name)
 
     def call(t, sig, ref, prm, mem, rng, out):
-        status = fn(t, sig, ref, prm, mem, rng, out)
         try:
-            return operator.index(status)
-        except TypeError:
-            raise TypeError(
-                f"law {name} returned {status!r}: a law returns its status, an integer, 0 to go on"
-            ) from None
+            status = fn(t, sig, ref, prm, mem, rng, out)
+            try:
+                return operator.index(status)
+            except TypeError:
+                raise TypeError(
+                    f"law {name} returned {status!r}: a law returns its status, an integer, "
+                    "0 to go on"
+                ) from None
+        except Exception as exc:  # not a Ctrl-C: that one goes through
+            raised.append(exc)
+            return RAISED
 
     @numba.njit(SIGNATURE, cache=False)
     def python_law(t, sig, ref, prm, mem, rng, out):
@@ -271,6 +293,7 @@ def as_law(given: Any, name: str | None = None) -> Law:
         if isinstance(given, Dispatcher | CFunc):
             made = Law(_checked(given, name), name)
         else:
-            made = Law(_python(given, name), name, python=True)
+            raised: list[Exception] = []
+            made = Law(_python(given, name, raised), name, python=True, raised=raised)
         _MADE[given] = made
     return made

@@ -116,15 +116,19 @@ def simulate(
         packed, nominal, schedules = prepare(scenario, vehicle, laws)
     except DesignError as exc:
         return _design_failure(scenario, vehicle, str(exc))
+    laws.ended(lay.Status.RUNNING)  # nothing a law raised before this run
     try:
-        flown = run_packed(packed, laws.functions, laws.columns)
+        log, ev, status, stats = run_packed(packed, laws.functions, laws.columns)
     except UserLawError as exc:  # the run ends where the law raised, with what it flew
         status = int(lay.Status.user_law_error)
         flown = (exc.log, exc.events, status, exc.stats)
         return result_of(
             scenario, vehicle, packed, flown, nominal, schedules, laws=laws, raised=str(exc)
         )
-    return result_of(scenario, vehicle, packed, flown, nominal, schedules, laws=laws)
+    status, error = laws.ended(status)  # a Python law's exception
+    raised = None if error is None else f"{type(error).__name__}: {error}"
+    flown = (log, ev, status, stats)
+    return result_of(scenario, vehicle, packed, flown, nominal, schedules, laws=laws, raised=raised)
 
 
 def result_of(
