@@ -22,11 +22,14 @@ pytestmark = pytest.mark.compiled  # Ctrl-C while the core flies, in a child pro
 MARKED = """
 import sys
 import rlv_takeoff.core.entry as kernel
-fly = kernel.fly
-def marked(*args):
-    print("flying", file=sys.stderr, flush=True)
-    return fly(*args)
-kernel.fly = marked
+kernels = kernel.kernels
+def marked():
+    start, advance = kernels()
+    def flying(*args):
+        print("flying", file=sys.stderr, flush=True)
+        return advance(*args)
+    return start, flying
+kernel.kernels = marked
 """
 CLI = MARKED + "from rlv_takeoff._entry import main\nsys.argv[0] = 'rlv-takeoff'\nmain()\n"
 API = (
@@ -88,17 +91,26 @@ def fly_interrupted(*args):
         raise KeyboardInterrupt
     except KeyboardInterrupt as exc:
         raise SystemError(
-            "CPUDispatcher(<function fly>) returned a result with an exception set"
+            "CPUDispatcher(<function advance>) returned a result with an exception set"
         ) from exc
 
 
+KERNELS = kernel.kernels
+
+
+def flying(advance):
+    """``entry.kernels`` whose loop is ``advance`` (the run set up as ever)."""
+    return lambda: (KERNELS()[0], advance)
+
+
 def test_the_api_raises_keyboard_interrupt(monkeypatch):
-    monkeypatch.setattr(kernel, "fly", fly_interrupted)
+    monkeypatch.setattr(kernel, "kernels", flying(fly_interrupted))
     from rlv_takeoff import simulate
 
     with pytest.raises(KeyboardInterrupt):
         simulate("nominal")
-    monkeypatch.setattr(kernel, "fly", lambda *a: (_ for _ in ()).throw(SystemError("other")))
+    other = flying(lambda *a: (_ for _ in ()).throw(SystemError("other")))
+    monkeypatch.setattr(kernel, "kernels", other)
     with pytest.raises(SystemError, match="other"):  # a SystemError of its own stays one
         simulate("nominal")
 
@@ -126,7 +138,7 @@ COMMANDS = {
 def test_ctrl_c_in_every_command_that_flies_is_one_line_and_exit_130(
     command, tmp_path, monkeypatch
 ):
-    monkeypatch.setattr(kernel, "fly", fly_interrupted)
+    monkeypatch.setattr(kernel, "kernels", flying(fly_interrupted))
     monkeypatch.setattr(runner, "run_campaign", fly_nominal)
     monkeypatch.setattr(runner, "rerun_case", fly_nominal)
     result = CliRunner().invoke(cli.app, [*COMMANDS[command], "--out", str(tmp_path / "out")])
