@@ -139,7 +139,7 @@ def _bound(kernel: Any, pitch: Any, lateral: Any) -> Any:
     arrays alone cost ~1 us (``stepper``)."""
 
     @numba.njit(nogil=True)
-    def bound(m, k, p, tab, log, events, commands, stop):  # type: ignore[no-untyped-def]
+    def bound(m, k, p, tab, log, events, commands, stop):
         return kernel(m, k, p, tab, log, events, pitch, lateral, commands, stop)
 
     return bound

@@ -5,7 +5,7 @@ guid_period, MPC/IMPC pitch control every control period) or its baseline laws i
 
 The one dispatch of the laws: every ``Pitch`` and ``Lateral`` member is wired here by name
 (``_pitch_law``, ``_lateral_law``, ``known_laws``); a code that is not ends the run at its
-first row with status ``unknown_law`` (``loop.fly``) rather than fly another law."""
+first row with status ``unknown_law`` (``loop.start``) rather than fly another law."""
 
 import math
 

@@ -7,8 +7,9 @@ references (``layout.Ref``), ``prm`` its parameters and ``mem`` its memory (from
 scenario), ``rng`` its random generator (``uniform``, ``normal``), ``out`` the commands it
 writes (``layout.Out``); status 0 goes on, anything else ends the run (``user_law_failed``).
 The loop is compiled once for the signature (``LAW``), so a new law costs no recompilation of
-the core. Called every control tick from the rotation on for pitch, from the start of the
-lateral guidance for lateral, where the built-in laws are."""
+the core. Called where the built-in laws are: a pitch law every control tick from the rotation
+on, a lateral law every closed-loop tick from brake release (the channel holds the runway
+heading until the lateral guidance starts: ``Ref.y_lat_cmd`` is 0 then)."""
 
 import math
 

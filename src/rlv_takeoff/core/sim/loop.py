@@ -523,10 +523,12 @@ def advance(m, k, p, tab, log, events, law_pitch, law_lateral, commands, i_stop)
         # exact at any log rate; the next free row holds it, and only a logged one is kept
         if n_log >= log.shape[0]:
             return _stop(k, i, n_log, n_ev, Status.log_full)
-        if sensing or user_laws:
+        if sensing:
             _record(log, n_log, (i + 1) * dt, x, u, d, aux, c, tel, p, tab, sens, stats, user)
         else:  # as at the tick: not through the wrapper
             record(log, n_log, (i + 1) * dt, x, u, d, aux, c, tel, p, truths(x, aux, sens[1]))
+            if user_laws:
+                _record_user(log[n_log], user)
             accumulate(stats, log[n_log])
         if (log_every > 0 and (i + 1) % log_every == 0) or i == n_steps - 1:
             n_log += 1
