@@ -26,6 +26,7 @@ from rlv_takeoff.core.layout import (
     Decision,
     Reduce,
     Stat,
+    Status,
 )
 from rlv_takeoff.core.layout.state import FAILURES
 
@@ -34,6 +35,7 @@ from rlv_takeoff.core.layout.state import FAILURES
 USER_LAW_FAILURES = ("user_law_failed", "user_law_non_finite", "user_law_error")
 ABORTED = ("non_finite_state", "log_full", "unknown_law", *USER_LAW_FAILURES)
 DESIGN_FAILED = "nominal_design_failed"
+RUNNING = Status.RUNNING.name  # a run not ended yet
 # the log's decision column: a core/layout.py Decision, by name (none before a failure)
 DECISIONS = {d.value: d.name.lower() for d in Decision if d != Decision.NONE}
 
@@ -54,7 +56,7 @@ METRICS: dict[str, Metric] = {
     "outcome": Metric(
         "-",
         "success, failure or stopped (a rejected takeoff stopped on the runway); "
-        "completed for a run that is no takeoff",
+        "completed for a run that is no takeoff; running for one not ended yet (a Simulator's)",
         "str",
     ),
     "takeoff": Metric(
@@ -198,7 +200,10 @@ def chattered(events: list[dict[str, Any]]) -> str:
 def outcome(takeoff: bool, success: bool, status: str) -> str:
     """ "success" or "failure" of a takeoff, "stopped" for a rejected takeoff that stopped on
     the runway (a safe outcome); a run that does not start on the runway (a verification case
-    in the air) is no takeoff: "completed" if it ran to its end."""
+    in the air) is no takeoff: "completed" if it ran to its end; "running" before the end of a
+    run flown step by step (``Simulator.result``)."""
+    if status == RUNNING:
+        return "running"
     if takeoff:
         if status == "stopped":
             return "stopped"
@@ -225,7 +230,7 @@ def takeoff_metrics(
     lifted = lof is not None
     stopped = _first(events, "stopped")
     success = (status == "safe_altitude" and lifted) or status == "stopped"
-    reason = None if success else FAILURES.get(status, status)
+    reason = None if success or status == RUNNING else FAILURES.get(status, status)
     if status == "log_full":
         reason = chattered(events)
     if status == "safe_altitude" and not lifted:
@@ -242,7 +247,7 @@ def takeoff_metrics(
     m: dict[str, Any] = {
         "outcome": result,
         "takeoff": takeoff,
-        "success": success if takeoff else None,
+        "success": success if takeoff and status != RUNNING else None,
         "failure_reason": reason,
         "status": status,
         "lifted_off": lifted if takeoff else None,
