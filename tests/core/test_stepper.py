@@ -38,6 +38,17 @@ def noisy_pd(t, sig, ref, prm, mem, rng, out):
     return 0
 
 
+@law(params=P, memory=M, python=True)
+def python_pd(t, sig, ref, prm, mem, rng, out):
+    """``noisy_pd`` without its dither, in Python (the slow path)."""
+    if t > prm[P.t_raise]:
+        raise ValueError("the law gave up")
+    e = sig[Sig.alpha] - ref[Ref.alpha_cmd]
+    e_dot = sig[Sig.omega_z] - sig[Sig.theta_dot] - ref[Ref.alpha_nom_rate]
+    out[Out.delta_e_cmd] = ref[Ref.delta_e_nom] + 2.0 * e + 0.4 * e_dot
+    return 0
+
+
 @pytest.fixture(scope="module")
 def flown():
     """``simulate``'s Result of each of the four scenarios."""
@@ -53,7 +64,7 @@ def sims():
 def assert_same(a, b):
     """Two Results identical: time series, events, metrics, status."""
     assert a.status == b.status and a.columns == b.columns
-    assert np.array_equal(a.data, b.data)
+    assert np.array_equal(a.data, b.data, equal_nan=True)  # a failed law leaves NaN out
     assert a.events == b.events and a.metrics == b.metrics
 
 
@@ -153,7 +164,9 @@ def test_the_result_so_far_is_the_run_cut_there(sims):
         assert np.array_equal(so_far.data, cut.data) and so_far.events == cut.events
         assert so_far.data.shape[0] > 0 and so_far.data[-1, 0] == t_end
         same = {k for k in cut.metrics if cut.metrics[k] == so_far.metrics[k]}
-        assert set(cut.metrics) - same == {"status", "failure_reason"}
+        assert set(cut.metrics) - same == {"status", "failure_reason", "outcome", "success"}
+        assert so_far.metrics["outcome"] == "running" and cut.metrics["outcome"] == "failure"
+        assert so_far.metrics["success"] is so_far.metrics["failure_reason"] is None
 
 
 def test_observations_name_the_state(sims):
@@ -279,11 +292,12 @@ def test_a_user_law_steps_saves_and_restores_as_simulate_flies_it():
     assert sim.scenario.control.user.seed == stream_seeds(2)[2]
 
 
-def test_a_user_law_that_raises_ends_the_stepped_run_as_simulate_s():
+@pytest.mark.parametrize("pd", [noisy_pd, python_pd], ids=["numba", "python"])
+def test_a_user_law_that_raises_ends_the_stepped_run_as_simulate_s(pd):
     base, _ = load_scenario("nominal")
     gives_up = scenario(base, control={"user": {"params": {"t_raise": 30.0}}})
-    whole = simulate(gives_up, pitch_law=noisy_pd)
-    sim = Simulator(gives_up, pitch_law=noisy_pd)
+    whole = simulate(gives_up, pitch_law=pd)
+    sim = Simulator(gives_up, pitch_law=pd)
     with pytest.raises(UserLawError, match="ValueError: the law gave up"):
         fly_out(sim)
     assert sim.done and sim.status == whole.status == "user_law_error"

@@ -60,6 +60,7 @@ _PHASES = {int(phase): phase for phase in lay.Phase}
 _STEP, _N_LOG, _N_EV, _STATUS = int(Run.step), int(Run.n_log), int(Run.n_ev), int(Run.status)
 _PHASE = len(Run) + int(lay.Disc.phase)
 _RUNNING, _T = int(lay.Status.RUNNING), int(lay.Log.t_s)
+_LAW_FAILED = int(lay.Status.user_law_failed)
 
 
 def _unknown(name: str, known: Mapping[str, object], what: str) -> str:
@@ -239,10 +240,12 @@ class Simulator:
         packed = self._packed
         arrays = (self._p, self._tab, self._m, self._k, self._log, self._events)
         self._raised = None
+        self._flown.ended(lay.Status.RUNNING)  # nothing a Python law raised before
         try:
             self._start(packed.x0, packed.d0, *arrays, *self._laws, NO_COMMANDS)
         except Exception as exc:  # a user law's, at the first tick
             self._law_raised(exc)
+        self._python_raised()
         return self.observation
 
     def step(self, n_ticks: int = 1, commands: Mapping[str, float] | None = None) -> Observation:
@@ -270,7 +273,16 @@ class Simulator:
                 raise
         except Exception as exc:
             self._law_raised(exc)
+        self._python_raised()
         return self.observation
+
+    def _python_raised(self) -> None:
+        """A Python law's exception ends the core's run as ``user_law_failed``: it is a
+        ``user_law_error`` as a numba law's (``FlownLaws.ended``)."""
+        if self._k.item(_STATUS) == _LAW_FAILED:
+            _, error = self._flown.ended(lay.Status.user_law_failed)
+            if error is not None:
+                self._law_raised(error)
 
     def _law_raised(self, exc: Exception) -> None:
         """A user law raised ``exc`` (nothing else of the core raises): the run ends there,
