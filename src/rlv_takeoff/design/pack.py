@@ -61,9 +61,14 @@ class Packed:
 
 def _config_value(root: dict[str, Any], key: str) -> float:
     """The value of a dotted configuration key (``a.b[i]`` for an array element) in SI and
-    radians: keys in degrees (``_deg``, ``_deg_s``, ``_deg_per_...``) are converted, per-degree
-    ones (``_per_deg``) too, switches become 1.0 / 0.0."""
-    value = value_at(root, key)
+    radians (``si``)."""
+    return si(key, value_at(root, key))
+
+
+def si(key: str, value: Any) -> float:
+    """``value`` of the dotted configuration key ``key`` in SI and radians: keys in degrees
+    (``_deg``, ``_deg_s``, ``_deg_per_...``) are converted, per-degree ones (``_per_deg``)
+    too, switches become 1.0 / 0.0."""
     name = key.rsplit(".", 1)[-1].split("[")[0]
     if name.endswith("_per_deg"):
         return float(value) / RAD
@@ -223,8 +228,7 @@ def _tables(
     # one row of standard normals per integration step (as many as the loop takes), drawn
     # here from the seed alone: the same turbulence in any process and for any worker count
     steps = int(s.run.t_end_s / s.run.dt_s + 0.5) if s.wind.turbulence != "none" else 0
-    normals = np.random.default_rng(s.wind.turbulence_seed).standard_normal((steps, lay.N_TURB))
-    put("turb", normals, steps)
+    put("turb", standard_normals(s.wind.turbulence_seed, steps, lay.N_TURB), steps)
     for key, Q in (("mpc", s.mpc.Q), ("latmpc", s.lateral.Q)):
         g = mpc_first_row(s.mpc.horizon_steps, s.control.period_s, Q)
         offsets[f"{key}_sum_g"] = float(g.sum())
@@ -253,7 +257,7 @@ def _tables(
     # the noise of each channel, then its bias's driving noise; none for perfect sensors.
     # The rows fill in order, so a longer run draws the same first rows.
     rows = int(s.run.t_end_s / s.control.period_s) + 2 if sensing else 0
-    put("rand", np.random.default_rng(s.sensors.seed).standard_normal((rows, 2 * lay.N_S)), rows)
+    put("rand", standard_normals(s.sensors.seed, rows, 2 * lay.N_S), rows)
     for plane, prm, mem in zip(("pitch", "lat"), laws.prm, laws.mem, strict=True):
         put(f"user_{plane}_prm", prm, prm.size)
         put(f"user_{plane}_mem", mem, mem.size)
@@ -271,7 +275,13 @@ def sets_user_laws(s: Scenario) -> bool:
     return "user" in (s.control.pitch, s.control.lateral)
 
 
-def _initial(s: Scenario, v: Vehicle) -> tuple[np.ndarray, np.ndarray]:
+def standard_normals(seed: int, rows: int, width: int) -> np.ndarray:
+    """A (rows, width) table of standard normals drawn from ``seed`` alone (the turbulence's,
+    the sensors'): the same in any process and for any worker count."""
+    return np.random.default_rng(seed).standard_normal((rows, width))
+
+
+def initial_state(s: Scenario, v: Vehicle) -> tuple[np.ndarray, np.ndarray]:
     """(x0, d0) of a scenario ``filled`` with its defaults."""
     ini, g = s.initial, v.gear
     assert ini.psi_V_deg is not None and ini.pitch_deg is not None and s.mass.m_kg is not None
@@ -340,5 +350,5 @@ def pack(
     with threadpool_limits(limits=1, user_api="blas"):
         tab, offsets = _tables(scenario, nominal, schedules, laws)
     p = _params(scenario, vehicle, offsets, nominal)
-    x0, d0 = _initial(scenario, vehicle)
+    x0, d0 = initial_state(scenario, vehicle)
     return Packed(p=p, tab=tab, x0=x0, d0=d0)

@@ -1,13 +1,14 @@
 """What a reset draws (docs/open-loop.md, A Gymnasium environment): the scenario keys an episode
 may disperse, each uniform on its bounds from the environment's ``np_random``, and the seeds of
-the random streams; and how the values reach a run's arrays: written where ``design.pack``
-puts them (``tests/envs/test_dispersion.py`` holds the two equal bit for bit), as packing the
-scenario anew costs ~4 ms, more than a thousand steps of a copy."""
+the random streams; and how the values reach a run's arrays: through ``design.pack``'s own
+conversions, tables of normals and initial state, written into a copy's arrays rather than
+packed anew (~4 ms, more than a thousand steps of a copy: the nominal's design and the gain
+tables do not depend on them). ``tests/envs/test_dispersion.py`` holds the two equal bit for
+bit."""
 
 from __future__ import annotations
 
 import difflib
-import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -18,8 +19,7 @@ from rlv_takeoff.config import Scenario, Vehicle
 from rlv_takeoff.config.consistency import filled
 from rlv_takeoff.config.keys import value_at
 from rlv_takeoff.core import layout as lay
-from rlv_takeoff.core.plant.frames import quat_from_euler
-from rlv_takeoff.design.pack import RAD, Packed
+from rlv_takeoff.design.pack import Packed, initial_state, si, standard_normals
 
 # keys packed into the parameters p as they are (a ``Par`` member declared with the key; an
 # angle in radians); the crosswind sets whether the wind blows at the start too
@@ -102,18 +102,8 @@ class Dispersal:
         self.nominal = {key: float(value_at(scenario, key)) for key in KEYS}
         self._low = np.array([s.low for s in self.spreads])
         self._width = np.array([s.high - s.low for s in self.spreads])
-        full = filled(scenario, vehicle)
-        ini = full.initial
-        assert full.mass.m_kg is not None and ini.pitch_deg is not None
-        self._m_kg, self._pitch, self._roll = (
-            full.mass.m_kg,
-            ini.pitch_deg * RAD,
-            ini.roll_deg * RAD,
-        )
-        self._psi_V = scenario.initial.psi_V_deg  # None: the heading of the velocity is the yaw
-        self._V, self._theta = ini.V_mps, ini.theta_deg * RAD
-        self._blows_at_start = scenario.wind.crosswind_onset_H_m <= ini.H_m
-        self._x0, self._d0, p = packed.x0, packed.d0, packed.p
+        self._scenario, self._vehicle = scenario, vehicle
+        p = packed.p
         self._tables = (  # (offset, rows, columns) of each seed's table, in the order of SEEDS
             (int(p[lay.Par.turb_off]), int(p[lay.Par.turb_n]), lay.N_TURB),
             (int(p[lay.Par.rand_off]), int(p[lay.Par.rand_n]), 2 * lay.N_S),
@@ -146,25 +136,27 @@ class Dispersal:
         last drawn from (updated: a table is drawn again only for a new seed). Returns the
         initial state (x0, d0)."""
         for key, member in _PAR.items():
-            p[member] = values[key] * RAD if key.endswith("_deg") else values[key]
+            p[member] = si(key, values[key])
         for j, (off, rows, width) in enumerate(self._tables):
             seed = int(values[SEEDS[j]])
             if rows and seed != seeds[j]:
-                normals = np.random.default_rng(seed).standard_normal((rows, width))
-                tab[off : off + rows * width] = normals.ravel()
+                tab[off : off + rows * width] = standard_normals(seed, rows, width).ravel()
                 seeds[j] = seed
         p[lay.Par.user_seed] = values["control.user.seed"]
-        x0, d0 = self._x0.copy(), self._d0.copy()
-        S = lay.State
-        x0[S.m] = self._m_kg * values["uncertainty.mass"]
-        x0[S.Y] = values["initial.Y_m"]
-        yaw = values["initial.yaw_deg"]
-        psi_V = (yaw if self._psi_V is None else self._psi_V) * RAD
-        x0[S.v_xg] = self._V * math.cos(self._theta) * math.cos(psi_V)
-        x0[S.v_zg] = -self._V * math.cos(self._theta) * math.sin(psi_V)
-        x0[S.q0 : S.q3 + 1] = quat_from_euler(yaw * RAD, self._pitch, self._roll)
-        d0[lay.Disc.wind_on] = values["wind.crosswind_mps"] == 0.0 or self._blows_at_start
-        return x0, d0
+        # the initial state of the scenario with the values: the crosswind says whether the
+        # wind blows at the start
+        s = self._scenario
+        for key in (*STATE_KEYS, "wind.crosswind_mps"):
+            s = _replaced(s, key, values[key])
+        return initial_state(filled(s, self._vehicle), self._vehicle)
+
+
+def _replaced(model: Any, key: str, value: float) -> Any:
+    """``model`` with the dotted ``key`` set to ``value`` (copies along its path, unvalidated:
+    the value is within its bounds, ``Spread``)."""
+    head, _, rest = key.partition(".")
+    inner = value if not rest else _replaced(getattr(model, head), rest, value)
+    return model.model_copy(update={head: inner})
 
 
 def markdown(spreads: Sequence[Spread] = SPREADS) -> str:
