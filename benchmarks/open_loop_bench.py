@@ -10,7 +10,8 @@ process (the machine is shared: ratios, not absolute times, are what the numbers
 - ``Simulator.step()`` one tick from Python, against the compiled loop's tick alone;
 - the native vector environment of 64 copies, env-steps per second on one core, against
   Gymnasium's ``SyncVectorEnv`` of the single environment.
-Writes benchmarks/open_loop_results.json; docs/open-loop.md quotes it."""
+Writes benchmarks/open_loop_results.json and the table of docs/open-loop.md, "Costs, measured",
+made from it (a test holds the two equal)."""
 
 from __future__ import annotations
 
@@ -45,6 +46,8 @@ from rlv_takeoff.simulation.flight import prepare
 
 ROOT = Path(__file__).parents[1]
 OUT = Path(__file__).parent / "open_loop_results.json"
+DOC = ROOT / "docs" / "open-loop.md"
+BEGIN, END = "<!-- generated from benchmarks/open_loop_results.json -->\n", "\n<!-- end -->"
 
 
 def _example(name: str) -> Any:
@@ -200,6 +203,47 @@ def vector_env(n_envs: int = 64, steps: int = 2000) -> dict[str, float]:
     }
 
 
+def markdown(r: dict[str, Any]) -> str:
+    """The table of docs/open-loop.md, "Costs, measured", from the results ``r``."""
+    u, n, s, v = r["user_law"], r["new_law"], r["simulator"], r["vector_env"]
+    ms = 1e3
+    rows = [
+        (
+            "a user numba law against the built-in law (the pitch PID, `nominal`)",
+            f"{u['ratio']:.2f}× ({u['user_pid_wall_s_median'] * ms:.1f} against "
+            f"{u['builtin_pid_wall_s_median'] * ms:.1f} ms; minima {u['ratio_of_minima']:.2f}×; "
+            f"the same run: {'yes' if u['same_run'] else 'NO'})",
+        ),
+        (
+            "a new user law, definition to first result, warm process",
+            f"{n['first_law_s']:.2f} s, then {n['second_law_s']:.2f} s (core signatures "
+            f"{n['core_signatures_before']} before, {n['core_signatures_after']} after)",
+        ),
+        (
+            "`Simulator.step()`, one tick a call",
+            f"{s['simulator_step_ticks_per_s']:,.0f} ticks/s (the bound loop alone "
+            f"{s['loop_ticks_per_s']:,.0f}: Python {s['python_share'] * 100:.0f} %)",
+        ),
+    ]
+    if v:
+        rows.append(
+            (
+                f"native vector env, {v['vector_env_copies']} copies, one core",
+                f"{v['native_env_steps_per_s']:,.0f} env-steps/s ({v['native_over_sync']:.1f}× "
+                f"`SyncVectorEnv`'s {v['sync_env_steps_per_s']:,.0f})",
+            )
+        )
+    lines = ["| measurement | value |", "|---|---|", *(f"| {a} | {b} |" for a, b in rows)]
+    return "\n".join(lines)
+
+
+def write_doc(results: dict[str, Any], doc: Path = DOC) -> None:
+    """The generated table of ``doc`` replaced by that of ``results``."""
+    text = doc.read_text()
+    head, rest = text.split(BEGIN)
+    doc.write_text(head + BEGIN + markdown(results) + END + rest.split(END, 1)[1])
+
+
 def main(argv: list[str]) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=20)
@@ -215,7 +259,8 @@ def main(argv: list[str]) -> None:
         except ImportError:
             results["vector_env"] = None  # pip install -e '.[gym]'
     OUT.write_text(json.dumps(results, indent=2) + "\n")
-    print(json.dumps(results, indent=2))
+    write_doc(results)
+    print(markdown(results))
 
 
 if __name__ == "__main__":

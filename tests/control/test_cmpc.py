@@ -89,7 +89,7 @@ def _problems(sc, run, count):
         aux[lay.Aux.theta_dot] = theta_dot[i]
         args = (alpha_cmd, aux[lay.Aux.alpha], x[lay.State.omega_z], theta_dot[i])
         acc = mpc.mpc_acceleration(*args, tab, p, tau)
-        c, tel = mpc.controller_memory(p), np.zeros(lay.N_T)
+        c, tel = np.zeros(mpc.controller_memory_size(p)), np.zeros(lay.N_T)
         u = np.zeros(lay.N_U)
         u[lay.Cmd.delta_e_cmd] = np.radians(col("delta_e_cmd_deg")[i - 1])
         free = d[lay.Disc.phase] != lay.Phase.THREE_WHEEL
@@ -123,7 +123,7 @@ def test_the_closed_form_test_is_a_proof():
     packed = pack(sc, v, design_nominal(sc, v))
     p, tab = packed.p, packed.tab
     rng = np.random.default_rng(3)
-    c = mpc.controller_memory(p)
+    c = np.zeros(mpc.controller_memory_size(p))
     n, Pinv, K1, Kk, d_u, _, e, _, _, _ = mpc._cmpc_parts(c, p, tab)
     h = p[lay.Par.control_period]
     step, de_max = p[lay.Par.de_rate] * h, p[lay.Par.de_max]
