@@ -25,8 +25,9 @@ _ARRAYS = {
 class Obs(IntEnum):
     """The signals of an observation, in this order: the truth of the run (sensor errors reach
     the laws the agent flies with, not the agent), SI and radians. Each is observed as its value
-    over ``scale``, clipped to [``low``, ``high``] (declared ``name = unit, doc, source, scale,
-    low, high``; the source ``array.member`` of ``layout``, ``d`` the discrete state)."""
+    over ``scale``, clipped to [``low``, ``high``] (declared ``name = source, scale, low, high``;
+    the source ``array.member`` of ``layout``, ``d`` the discrete state, whose unit and doc
+    are the signal's)."""
 
     unit: str
     doc: str
@@ -35,44 +36,44 @@ class Obs(IntEnum):
     low: float
     high: float
 
-    def __new__(
-        cls, unit: str, doc: str, source: str, scale: float, low: float, high: float
-    ) -> Obs:
+    def __new__(cls, source: str, scale: float, low: float, high: float) -> Obs:
         value = len(cls.__members__)
         member = int.__new__(cls, value)
         member._value_ = value
-        member.unit, member.doc, member.source = unit, doc, source
+        array, name = source.split(".")
+        declared = lay.Disc[name] if array == "d" else _ARRAYS[array][1][name]
+        member.unit, member.doc, member.source = declared.unit, declared.doc, source
         member.scale, member.low, member.high = scale, low, high
         return member
 
-    V = "m/s", "ground speed", "aux.V", 100.0, 0.0, 3.0
-    V_air = "m/s", "airspeed", "aux.V_air", 100.0, 0.0, 3.0
-    X = "m", "downrange position", "x.X", 1000.0, -1.0, 10.0
-    H = "m", "height of the CG above its rest height", "x.H", 100.0, -1.0, 10.0
-    H_dot = "m/s", "climb rate", "x.v_yg", 10.0, -10.0, 10.0
-    Y = "m", "lateral offset, positive right", "x.Y", 10.0, -10.0, 10.0
-    Y_dot = "m/s", "lateral velocity", "x.v_zg", 10.0, -10.0, 10.0
-    alpha = "rad", "angle of attack", "aux.alpha", 10 * DEG, -9.0, 9.0
-    beta = "rad", "sideslip", "aux.beta", 10 * DEG, -9.0, 9.0
-    theta = "rad", "flight-path angle", "aux.theta", 10 * DEG, -9.0, 9.0
-    pitch = "rad", "pitch angle", "aux.pitch", 10 * DEG, -9.0, 9.0
-    yaw = "rad", "yaw angle, positive left", "aux.yaw", 10 * DEG, -18.0, 18.0
-    roll = "rad", "roll angle, positive right wing down", "aux.roll", 10 * DEG, -18.0, 18.0
-    omega_x = "rad/s", "body roll rate", "x.omega_x", 10 * DEG, -10.0, 10.0
-    omega_y = "rad/s", "body yaw rate", "x.omega_y", 10 * DEG, -10.0, 10.0
-    omega_z = "rad/s", "body pitch rate", "x.omega_z", 10 * DEG, -10.0, 10.0
-    delta_e = "rad", "elevator deflection", "x.delta_e", 10 * DEG, -9.0, 9.0
-    delta_r = "rad", "rudder deflection", "x.delta_r", 10 * DEG, -9.0, 9.0
-    delta_a = "rad", "aileron deflection", "x.delta_a", 10 * DEG, -9.0, 9.0
-    delta_nw = "rad", "nose-wheel steering angle", "x.delta_nw", 10 * DEG, -9.0, 9.0
-    throttle = "-", "engine setting", "x.throttle", 1.0, -1.0, 2.0
-    tail_clearance = "m", "tail point above the runway", "aux.tail_clearance", 1.0, -5.0, 50.0
-    alpha_cmd = "rad", "alpha command of the guidance", "u.alpha_cmd", 10 * DEG, -9.0, 9.0
-    alpha_ref = "rad", "nominal alpha of the guidance", "tel.alpha_ref", 10 * DEG, -9.0, 9.0
-    V_ref = "m/s", "nominal speed of the guidance", "tel.V_ref", 100.0, 0.0, 3.0
-    H_ref = "m", "nominal height of the guidance", "tel.H_ref", 100.0, -1.0, 10.0
-    H_dot_ref = "m/s", "nominal climb rate of the guidance", "tel.H_dot_ref", 10.0, -10.0, 10.0
-    phase = "-", "contact phase: 3 three wheels, 2 two, 1 airborne", "d.phase", 1.0, 1.0, 3.0
+    V = "aux.V", 100.0, 0.0, 3.0
+    V_air = "aux.V_air", 100.0, 0.0, 3.0
+    X = "x.X", 1000.0, -1.0, 10.0
+    H = "x.H", 100.0, -1.0, 10.0
+    H_dot = "x.v_yg", 10.0, -10.0, 10.0
+    Y = "x.Y", 10.0, -10.0, 10.0
+    Y_dot = "x.v_zg", 10.0, -10.0, 10.0
+    alpha = "aux.alpha", 10 * DEG, -9.0, 9.0
+    beta = "aux.beta", 10 * DEG, -9.0, 9.0
+    theta = "aux.theta", 10 * DEG, -9.0, 9.0
+    pitch = "aux.pitch", 10 * DEG, -9.0, 9.0
+    yaw = "aux.yaw", 10 * DEG, -18.0, 18.0
+    roll = "aux.roll", 10 * DEG, -18.0, 18.0
+    omega_x = "x.omega_x", 10 * DEG, -10.0, 10.0
+    omega_y = "x.omega_y", 10 * DEG, -10.0, 10.0
+    omega_z = "x.omega_z", 10 * DEG, -10.0, 10.0
+    delta_e = "x.delta_e", 10 * DEG, -9.0, 9.0
+    delta_r = "x.delta_r", 10 * DEG, -9.0, 9.0
+    delta_a = "x.delta_a", 10 * DEG, -9.0, 9.0
+    delta_nw = "x.delta_nw", 10 * DEG, -9.0, 9.0
+    throttle = "x.throttle", 1.0, -1.0, 2.0
+    tail_clearance = "aux.tail_clearance", 1.0, -5.0, 50.0
+    alpha_cmd = "u.alpha_cmd", 10 * DEG, -9.0, 9.0
+    alpha_ref = "tel.alpha_ref", 10 * DEG, -9.0, 9.0
+    V_ref = "tel.V_ref", 100.0, 0.0, 3.0
+    H_ref = "tel.H_ref", 100.0, -1.0, 10.0
+    H_dot_ref = "tel.H_dot_ref", 10.0, -10.0, 10.0
+    phase = "d.phase", 1.0, 1.0, 3.0
 
 
 N_OBS = len(Obs)

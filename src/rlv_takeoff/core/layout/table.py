@@ -14,6 +14,12 @@ class Table(IntEnum):
     key: str | None
 
     def __new__(cls, unit: str, doc: str = "", key: str | None = None) -> "Table":
+        return cls.member(unit, doc, key)
+
+    @classmethod
+    def member(cls, unit: str, doc: str, key: str | None) -> "Table":
+        """The next member of ``cls``: for a table whose members are declared otherwise (its
+        own ``__new__``: ``layout.user.Sig``)."""
         value = len(cls.__members__)
         member = int.__new__(cls, value)
         member._value_ = value

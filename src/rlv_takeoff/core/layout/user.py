@@ -7,39 +7,47 @@ import numpy as np
 from rlv_takeoff.core.layout.state import Aux, State
 from rlv_takeoff.core.layout.table import Table
 
+_ARRAYS = {"x": State, "aux": Aux}
+
 
 class Sig(Table):
-    """What a user law measures, each from its ``key`` in the controllers' copies of x and aux:
-    the sensors' measurement where a sensor measures it (``Sens``), the truth otherwise."""
+    """What a user law measures, each from its ``key`` in the controllers' copies of x and aux
+    (declared ``name = key``; the unit and doc are those of the key's member): the sensors'
+    measurement where a sensor measures it (``Sens``), the truth otherwise."""
 
-    V = "m/s", "ground speed", "aux.V"
-    V_air = "m/s", "airspeed", "aux.V_air"
-    H = "m", "height of the CG above its rest height", "x.H"
-    H_dot = "m/s", "climb rate", "x.v_yg"
-    Y = "m", "lateral offset, positive right", "x.Y"
-    Y_dot = "m/s", "lateral velocity", "x.v_zg"
-    alpha = "rad", "angle of attack", "aux.alpha"
-    beta = "rad", "sideslip", "aux.beta"
-    beta_dot = "rad/s", "sideslip rate", "aux.beta_dot"
-    beta_g = "rad", "sideslip against the ground track", "aux.beta_g"
-    beta_g_dot = "rad/s", "its rate", "aux.beta_g_dot"
-    theta = "rad", "flight-path angle", "aux.theta"
-    theta_dot = "rad/s", "flight-path angle rate", "aux.theta_dot"
-    psi_V = "rad", "heading of the ground velocity, positive left", "aux.psi_V"
-    gamma_V = "rad", "velocity bank", "aux.gamma_V"
-    pitch = "rad", "pitch angle", "aux.pitch"
-    yaw = "rad", "yaw angle, positive left", "aux.yaw"
-    roll = "rad", "roll angle, positive right wing down", "aux.roll"
-    omega_x = "rad/s", "body roll rate", "x.omega_x"
-    omega_y = "rad/s", "body yaw rate", "x.omega_y"
-    omega_z = "rad/s", "body pitch rate", "x.omega_z"
-    delta_e = "rad", "elevator deflection", "x.delta_e"
-    delta_r = "rad", "rudder deflection", "x.delta_r"
-    delta_a = "rad", "aileron deflection", "x.delta_a"
-    delta_nw = "rad", "nose-wheel steering angle", "x.delta_nw"
-    throttle = "-", "engine setting", "x.throttle"
-    m = "kg", "mass", "x.m"
-    q_bar = "Pa", "dynamic pressure", "aux.q_bar"
+    def __new__(cls, key: str) -> "Sig":
+        array, name = key.split(".")
+        source = _ARRAYS[array][name]
+        return cls.member(source.unit, source.doc, key)  # type: ignore[return-value]
+
+    V = "aux.V"
+    V_air = "aux.V_air"
+    H = "x.H"
+    H_dot = "x.v_yg"
+    Y = "x.Y"
+    Y_dot = "x.v_zg"
+    alpha = "aux.alpha"
+    beta = "aux.beta"
+    beta_dot = "aux.beta_dot"
+    beta_g = "aux.beta_g"
+    beta_g_dot = "aux.beta_g_dot"
+    theta = "aux.theta"
+    theta_dot = "aux.theta_dot"
+    psi_V = "aux.psi_V"
+    gamma_V = "aux.gamma_V"
+    pitch = "aux.pitch"
+    yaw = "aux.yaw"
+    roll = "aux.roll"
+    omega_x = "x.omega_x"
+    omega_y = "x.omega_y"
+    omega_z = "x.omega_z"
+    delta_e = "x.delta_e"
+    delta_r = "x.delta_r"
+    delta_a = "x.delta_a"
+    delta_nw = "x.delta_nw"
+    throttle = "x.throttle"
+    m = "x.m"
+    q_bar = "aux.q_bar"
 
 
 class Ref(Table):
@@ -86,7 +94,6 @@ class Out(Table):
 LATERAL_ACC = (Out.yaw_acc, Out.roll_acc)
 LATERAL_SURFACES = (Out.delta_r_cmd, Out.delta_a_cmd, Out.delta_nw_cmd)
 
-_ARRAYS = {"x": State, "aux": Aux}
 # each signal's source: (0 for x or 1 for aux, index), a row per ``Sig`` member
 SIG_FROM = np.array(
     [
