@@ -195,13 +195,13 @@ def run_packed(
     run_start, run_advance = kernels()
     p, tab = packed.p, packed.tab
     n_steps = int(p[lay.Par.t_end] / p[lay.Par.dt] + 0.5)
-    n_m, n_k = state_size(p)
+    o = segments(p)
+    stats = slice(o[Seg.stats], o[Seg.stats + 1])
     room = EVENTS_FIRST
     while True:
-        m, k = np.empty(n_m), np.empty(n_k, np.int64)
+        m, k = np.empty(o[-1]), np.empty(N_RUN + lay.N_D, np.int64)
         log = np.empty((log_rows(p, room), lay.N_L + user_columns))
         events = np.empty((room, lay.N_EV_COL))
-        o = segments(p)
         try:
             status = run_start(packed.x0, packed.d0, p, tab, m, k, log, events, *laws, NO_COMMANDS)
             if status == lay.Status.RUNNING:
@@ -212,9 +212,7 @@ def run_packed(
             if laws is NO_LAWS:
                 raise
             n_log, n_ev = k[Run.n_log], k[Run.n_ev]
-            stats = m[o[Seg.stats] : o[Seg.stats + 1]].copy()
-            raise UserLawError(exc, log[:n_log], events[:n_ev], stats) from exc
+            raise UserLawError(exc, log[:n_log], events[:n_ev], m[stats].copy()) from exc
         if status != lay.Status.log_full or room >= EVENTS_MAX:
-            stats = m[o[Seg.stats] : o[Seg.stats + 1]].copy()
-            return log[: k[Run.n_log]], events[: k[Run.n_ev]], int(status), stats
+            return log[: k[Run.n_log]], events[: k[Run.n_ev]], int(status), m[stats].copy()
         room *= 2

@@ -17,6 +17,7 @@ from rlv_takeoff.core.gnc.guidance import (
     lateral_pid_step,
     nominal_at,
     nominal_clocks,
+    nominal_feedforward,
     program_time,
     start_rotation,
     tlc_commands,
@@ -136,11 +137,9 @@ def _pitch_law(law, alpha_cmd, x, aux, phase, M_F0, E, G, u, tab, p, c, tel, tau
 @njit
 def _pitch_references(alpha_cmd, throttle_cmd, tau, tab, p):
     """(alpha_cmd, throttle_cmd, tau, alpha_nom, alpha_nom_rate, delta_e_nom) a user pitch law
-    reads: the nominal at program time tau, its alpha rate over a control period ahead."""
-    h = p[Par.control_period]
-    alpha_nom = nominal_at(tab, p, Nom.alpha, tau)
-    alpha_rate = (nominal_at(tab, p, Nom.alpha, tau + h) - alpha_nom) / h
-    return alpha_cmd, throttle_cmd, tau, alpha_nom, alpha_rate, nominal_at(tab, p, Nom.delta_e, tau)
+    reads: the nominal's feed-forward at program time tau (``nominal_feedforward``)."""
+    alpha_nom, alpha_rate, delta_e_nom = nominal_feedforward(tab, p, tau)
+    return alpha_cmd, throttle_cmd, tau, alpha_nom, alpha_rate, delta_e_nom
 
 
 @njit

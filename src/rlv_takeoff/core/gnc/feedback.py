@@ -9,10 +9,10 @@ feed-forward; the lateral laws on the sideslip command of the lateral guidance, 
 """
 
 from rlv_takeoff.core._jit import njit
-from rlv_takeoff.core.gnc.guidance import nominal_at
+from rlv_takeoff.core.gnc.guidance import nominal_feedforward
 from rlv_takeoff.core.gnc.mpc import stability_to_body
 from rlv_takeoff.core.gnc.tables import table_at as gain  # a gain of a gain table
-from rlv_takeoff.core.layout import Aux, Ctl, Nom, Par, State
+from rlv_takeoff.core.layout import Aux, Ctl, Par, State
 
 SATURATION_TOL = 1e-9  # rad: an actuator this close to its limit is saturated
 
@@ -29,9 +29,7 @@ def _pitch_terms(alpha_cmd, x, aux, airborne, tab, p, tau):
         off, n = p[Par.sched_pg_off], p[Par.sched_pg_n]
     V = aux[Aux.V_air]
     k1, k2, k3 = gain(tab, off, n, 1, V), gain(tab, off, n, 2, V), gain(tab, off, n, 3, V)
-    h = p[Par.control_period]
-    de_ff = nominal_at(tab, p, Nom.delta_e, tau)
-    alpha_rate = (nominal_at(tab, p, Nom.alpha, tau + h) - nominal_at(tab, p, Nom.alpha, tau)) / h
+    _, alpha_rate, de_ff = nominal_feedforward(tab, p, tau)
     e = aux[Aux.alpha] - alpha_cmd
     e_dot = x[State.omega_z] - aux[Aux.theta_dot] - alpha_rate
     return k1, k2, k3, de_ff, de_ff - k1 * e - k2 * e_dot, e

@@ -27,6 +27,19 @@ def nominal_at(tab, p, col, tau):
 
 
 @njit
+def nominal_feedforward(tab, p, tau):
+    """(alpha, its rate over a control period ahead, the trim elevator) of the nominal at
+    program time tau: what a pitch law feeds forward (the baseline laws', a user law's)."""
+    h = p[Par.control_period]
+    alpha = nominal_at(tab, p, Nom.alpha, tau)
+    return (
+        alpha,
+        (nominal_at(tab, p, Nom.alpha, tau + h) - alpha) / h,
+        nominal_at(tab, p, Nom.delta_e, tau),
+    )
+
+
+@njit
 def nominal_time_at(tab, p, col, value):
     """The first nominal time at which column ``col`` reaches ``value`` (linear between
     samples; the end of the nominal if it never does)."""

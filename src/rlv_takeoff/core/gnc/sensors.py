@@ -23,11 +23,18 @@ def truth(k, x, aux):
 
 
 @njit
+def gathered(index, x, aux, out):
+    """``out`` filled with the values of (x, aux) at the rows of ``index`` (``layout.
+    x_aux_index``: the truths of the sensed channels, a user law's signals); returns out."""
+    for k in range(index.shape[0]):
+        out[k] = x[index[k, 1]] if index[k, 0] == 0 else aux[index[k, 1]]
+    return out
+
+
+@njit
 def truths(x, aux, y):
     """y filled with the true value of every sensed channel; returns y."""
-    for k in range(N_S):
-        y[k] = truth(k, x, aux)
-    return y
+    return gathered(SENS_TRUTH, x, aux, y)
 
 
 @njit

@@ -17,8 +17,9 @@ import numpy as np
 from numba import types
 
 from rlv_takeoff.core._jit import njit, njit_signature
+from rlv_takeoff.core.gnc.sensors import gathered
 from rlv_takeoff.core.layout import Ctl, Lateral, Par, Phase, Pitch, State, Status, Tel
-from rlv_takeoff.core.layout.user import LATERAL_ACC, LATERAL_SURFACES, N_SIG, SIG_FROM, Out, Ref
+from rlv_takeoff.core.layout.user import LATERAL_ACC, LATERAL_SURFACES, SIG_FROM, Out, Ref
 
 # the statuses a failed law leaves in ``Ctl.user_fail`` (a float array)
 FAILED, NON_FINITE = float(Status.user_law_failed), float(Status.user_law_non_finite)
@@ -97,8 +98,7 @@ def _call(law, t, x, aux, prm, mem, user, first, last, c):
     """Call ``law`` with the signals of (x, aux), its commands ``out[first:last]`` preset to
     NaN; False (and ``Ctl.user_fail`` set) if it failed or left one of them not finite."""
     sig, ref, out, rng = user[2], user[3], user[4], user[7]
-    for k in range(N_SIG):
-        sig[k] = x[SIG_FROM[k, 1]] if SIG_FROM[k, 0] == 0 else aux[SIG_FROM[k, 1]]
+    gathered(SIG_FROM, x, aux, sig)
     for k in range(first, last):
         out[k] = math.nan
     if law(t, sig, ref, prm, mem, rng, out) != 0:

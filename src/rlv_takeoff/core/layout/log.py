@@ -7,7 +7,7 @@ from enum import IntEnum
 import numpy as np
 
 from rlv_takeoff.core.layout.params import Par
-from rlv_takeoff.core.layout.state import SHOWN, Aux, Cmd, Ctl, Disc, Sens, State, Tel
+from rlv_takeoff.core.layout.state import SHOWN, Aux, Cmd, Ctl, Disc, Sens, State, Tel, x_aux_index
 from rlv_takeoff.core.layout.table import Table
 
 # --- log channels: (column name, scale from the SI/radian value in the log) -----------------
@@ -163,13 +163,7 @@ def _recorded_from(array: str) -> np.ndarray:
     LOG_FROM_MEAS,
 ) = (_recorded_from(array) for array in _ARRAYS)
 # the truth of each sensed channel: (0 for x or 1 for aux, index), a row per ``Sens`` member
-SENS_TRUTH = np.array(
-    [
-        (("x", "aux").index(array), _ARRAYS[array][member])
-        for array, member in (str(s.key).split(".") for s in Sens)
-    ],
-    dtype=np.int64,
-)
+SENS_TRUTH = x_aux_index(Sens)
 LOG_SCALE = tuple(_DEG if c.unit in ("deg", "deg/s") else 1.0 for c in Log)
 LOG_COLUMNS = tuple((c.name, s) for c, s in zip(Log, LOG_SCALE, strict=True))
 # the log channel each nominal column is sampled from (and written back out as)

@@ -4,6 +4,8 @@ controller memory and telemetry, the sensors, and the events with the run status
 
 from enum import IntEnum
 
+import numpy as np
+
 from rlv_takeoff.core.layout.table import Table
 
 
@@ -257,6 +259,17 @@ class SensMem(Table):
 
 
 N_S, N_SC, N_SM = len(Sens), len(SensCoef), len(SensMem)
+X_AUX = {"x": State, "aux": Aux}  # the arrays a key ``x.member`` or ``aux.member`` names
+
+
+def x_aux_index(table: type[Table]) -> np.ndarray:
+    """Where the loop reads each member of ``table`` by its key ``x.member`` or
+    ``aux.member``: (0 for x or 1 for aux, index), a row per member."""
+    rows = []
+    for member in table:
+        array, name = str(member.key).split(".")
+        rows.append((tuple(X_AUX).index(array), X_AUX[array][name]))
+    return np.array(rows, dtype=np.int64)
 
 
 # --- events and run statuses -----------------------------------------------------------------

@@ -2,12 +2,8 @@
 (``Sig``), the references and context of the guidance (``Ref``), the commands it returns
 (``Out``); and the flat state of a run between two calls of the loop (``Seg``, ``Run``)."""
 
-import numpy as np
-
-from rlv_takeoff.core.layout.state import Aux, State
+from rlv_takeoff.core.layout.state import X_AUX, x_aux_index
 from rlv_takeoff.core.layout.table import Table
-
-_ARRAYS = {"x": State, "aux": Aux}
 
 
 class Sig(Table):
@@ -17,7 +13,7 @@ class Sig(Table):
 
     def __new__(cls, key: str) -> "Sig":
         array, name = key.split(".")
-        source = _ARRAYS[array][name]
+        source = X_AUX[array][name]
         return cls.member(source.unit, source.doc, key)  # type: ignore[return-value]
 
     V = "aux.V"
@@ -95,13 +91,7 @@ LATERAL_ACC = (Out.yaw_acc, Out.roll_acc)
 LATERAL_SURFACES = (Out.delta_r_cmd, Out.delta_a_cmd, Out.delta_nw_cmd)
 
 # each signal's source: (0 for x or 1 for aux, index), a row per ``Sig`` member
-SIG_FROM = np.array(
-    [
-        (("x", "aux").index(array), _ARRAYS[array][member])
-        for array, member in (str(s.key).split(".") for s in Sig)
-    ],
-    dtype=np.int64,
-)
+SIG_FROM = x_aux_index(Sig)
 
 
 class Seg(Table):

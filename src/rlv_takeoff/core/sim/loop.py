@@ -276,7 +276,7 @@ def _parts(m, k, p, law_pitch, law_lateral, commands):
     place of the laws' and whether any is."""
     o = segments(p)
     sens = (
-        _part(m, o, Seg.sens).reshape((N_SM + int(p[Par.sens_lag_max]) + 1, N_S)),
+        _part(m, o, Seg.sens).reshape(((o[Seg.sens + 1] - o[Seg.sens]) // N_S, N_S)),
         _part(m, o, Seg.y),
         _part(m, o, Seg.xm),
         _part(m, o, Seg.am),
