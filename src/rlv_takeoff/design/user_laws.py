@@ -114,15 +114,15 @@ def law(
 ) -> Any:
     """Decorator: ``function(t, sig, ref, prm, mem, rng, out) -> status`` as a user law,
     compiled at once for the law signature (or, ``python=True``, called as Python through
-    numba's object mode, about 4 us a call), with its parameters and memory declared by name
-    and default (a mapping, or ``names``). ``@law`` alone declares none."""
+    numba's object mode: microseconds a call, docs/open-loop.md), with its parameters and
+    memory declared by name and default (a mapping, or ``names``). ``@law`` alone declares
+    none."""
 
     def declare(fn: Callable[..., Any]) -> Law:
         name = reference_of(fn)
         declared = _names(params), _names(memory)
         if python:
-            raised: list[Exception] = []
-            return Law(_python(fn, name, raised), name, *declared, True, raised)
+            return _python_law(fn, name, *declared)
         return Law(_compiled(fn, name), name, *declared)
 
     return declare if function is None else declare(function)
@@ -276,6 +276,17 @@ def _python(fn: Callable[..., Any], name: str, raised: list[Exception]) -> Any:
     return python_law
 
 
+def _python_law(
+    fn: Callable[..., Any],
+    name: str,
+    params: type[Names] = NO_NAMES,
+    memory: type[Names] = NO_NAMES,
+) -> Law:
+    """The ``Law`` of the Python ``fn`` (``_python``), keeping what it raises."""
+    raised: list[Exception] = []
+    return Law(_python(fn, name, raised), name, params, memory, True, raised)
+
+
 # the laws made of plain functions and numba functions given as they are, by the function
 _MADE: weakref.WeakKeyDictionary[Any, Law] = weakref.WeakKeyDictionary()
 
@@ -293,7 +304,6 @@ def as_law(given: Any, name: str | None = None) -> Law:
         if isinstance(given, Dispatcher | CFunc):
             made = Law(_checked(given, name), name)
         else:
-            raised: list[Exception] = []
-            made = Law(_python(given, name, raised), name, python=True, raised=raised)
+            made = _python_law(given, name)
         _MADE[given] = made
     return made
