@@ -1,6 +1,7 @@
 """The command line starts light: ``rlv-takeoff --help`` and ``rlv-takeoff list`` import none of
 the heavy modules (the compiled core, pandas, pyarrow, matplotlib, scipy, python-control,
-dask); each command imports its own when it runs (cli/main.py loads its module then)."""
+dask); each command imports its own when it runs (cli/main.py loads its module then). The
+modules a new process of the console script imports are tests/files_cli/test_startup.py's."""
 
 import importlib
 import json
@@ -9,7 +10,7 @@ import sys
 
 import typer
 
-from rlv_takeoff.cli import main
+from rlv_takeoff.cli import listing
 
 HEAVY = (
     "numba",
@@ -50,16 +51,16 @@ def test_list_imports_no_heavy_module():
 
 
 def test_a_command_imports_its_own_when_it_runs():
-    # the probe sees what is imported: `run` loads its module, which reads the studies' kinds
-    assert "pandas" in imported("run", "--help")
+    # the probe sees what is imported: `list` loads the scenarios, the configuration's pydantic
+    assert "pydantic" in imported("list") - imported("--help")
 
 
 def test_the_listing_read_from_the_source_is_what_the_modules_define():
     # what `--help` lists without importing is each module's commands, named and helped alike
-    listed = {name: (module, text) for name, (module, text) in main.declared().items()}
+    listed = {name: (module, text) for name, (module, text) in listing.declared().items()}
     defined = {
         name: (module, command.help)
-        for module in main.groups()
+        for module in listing.groups()
         for name, command in typer.main.get_group(
             importlib.import_module(f"rlv_takeoff.cli.{module}").commands
         ).commands.items()

@@ -1,10 +1,10 @@
 """What every command shares: the two consoles, the one-line error, the arguments and options
 several commands take, the guard of a results folder and the one progress block. Nothing
-here imports a heavy module before it is called (see cli/main.py)."""
+here imports a heavy module (not even the configuration's pydantic and numpy) before it is
+called, so that ``rlv-takeoff --help`` starts with typer and rich alone (see cli/main.py)."""
 
 from __future__ import annotations
 
-import tomllib
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -12,18 +12,9 @@ from typing import TYPE_CHECKING, Annotated, Any, NoReturn
 
 import typer
 from rich.console import Console
-from rich.progress import (
-    BarColumn,
-    MofNCompleteColumn,
-    Progress,
-    ProgressColumn,
-    TextColumn,
-    TimeElapsedColumn,
-)
-
-from rlv_takeoff.config import ConfigError, Scenario, Vehicle, load_scenario
 
 if TYPE_CHECKING:
+    from rlv_takeoff.config import Scenario, Vehicle
     from rlv_takeoff.studies.progress import Tick
 
 err = Console(stderr=True, highlight=False, markup=False, soft_wrap=True)
@@ -76,11 +67,13 @@ SetOption = Annotated[
 ]
 
 
-def force_help(kind: str) -> str:
-    """The help of ``--force`` of the command that writes ``kind`` folders (``kinds()``)."""
-    from rlv_takeoff.studies import kinds
+def force_help(command: str) -> str:
+    """The help of ``--force`` of ``command``, which writes a folder of its own: the other
+    commands that write one (``listing.replaceable()``, read from the source, so that the
+    help of a command imports none of the studies)."""
+    from rlv_takeoff.cli.listing import replaceable
 
-    others = ", ".join(f"`{'analyse' if k == 'analysis' else k}`" for k in kinds() if k != kind)
+    others = ", ".join(f"`{name}`" for name in replaceable() if name != command)
     return (
         f"Also replace a folder that another command wrote ({others}). A folder that holds "
         "anything this tool did not write is never replaced."
@@ -90,6 +83,10 @@ def force_help(kind: str) -> str:
 def parse_overrides(items: list[str] | None) -> list[tuple[str, Any]]:
     """KEY=VALUE strings into (dotted key, value); the value is read as a TOML value, or taken
     as a plain string if it is not one."""
+    import tomllib
+
+    from rlv_takeoff.config import ConfigError
+
     pairs = []
     for item in items or []:
         key, sep, text = item.partition("=")
@@ -105,6 +102,8 @@ def parse_overrides(items: list[str] | None) -> list[tuple[str, Any]]:
 
 def load(scenario: str, overrides: list[str] | None) -> tuple[Scenario, Vehicle]:
     """The scenario and vehicle of ``SCENARIO`` and ``--set``; a mistake is one line."""
+    from rlv_takeoff.config import ConfigError, load_scenario
+
     try:
         return load_scenario(scenario, parse_overrides(overrides), via="--set")
     except ConfigError as exc:
@@ -154,6 +153,15 @@ def progress(
     until the first step, then each step's ``Tick.what``), a bar with done/total (``bar=False``:
     the count of runs alone), the failures so far if ``failures``, the time. Yields the
     ``Progress`` callback (``studies.progress``)."""
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        ProgressColumn,
+        TextColumn,
+        TimeElapsedColumn,
+    )
+
     columns: list[ProgressColumn] = [TextColumn("{task.description}")]
     columns += [BarColumn(), MofNCompleteColumn()] if bar else [TextColumn("{task.completed} runs")]
     if failures:

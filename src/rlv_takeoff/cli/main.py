@@ -4,17 +4,16 @@ a crash, and ``run`` exits 1 for it; Ctrl-C is one line and exit code 130.
 
 Every module of cli/ that makes ``commands = group()`` holds commands (decorated
 ``@commands.command()``), listed by ``rlv-takeoff --help`` in the modules' ``ORDER``; a command
-is loaded, with its module, only when it runs or shows its help. ``--help`` reads the names
-and first lines from the modules' source, so it imports none of the heavy modules (numba's
-core, pandas, matplotlib, scipy)."""
+is loaded, with its module, only when it runs or shows its help. ``--help`` and ``--version``
+read the names and first lines from the modules' source (cli/listing.py), so they import
+none of the heavy modules (numba's core, numpy, pydantic, pandas, matplotlib, scipy)."""
 
 from __future__ import annotations
 
-import ast
 import functools
 from collections.abc import Iterator
 from contextlib import contextmanager
-from importlib import import_module, resources
+from importlib import import_module
 from typing import Annotated, Any
 
 import typer
@@ -23,78 +22,7 @@ from typer.core import _click as click
 
 from rlv_takeoff import __version__
 from rlv_takeoff.cli.common import compiled_interrupts, err, fail, out
-
-
-@functools.cache
-def _sources() -> dict[str, ast.Module]:
-    """The modules of cli/ that hold commands, parsed: name -> its syntax tree, in ``ORDER``."""
-    trees = {}
-    for path in sorted(resources.files(__package__).iterdir(), key=lambda p: p.name):
-        if path.name.endswith(".py"):
-            tree = ast.parse(path.read_text())
-            if "commands" in _assigned(tree):
-                trees[path.name[:-3]] = tree
-    order = {name: ast.literal_eval(_assigned(tree)["ORDER"]) for name, tree in trees.items()}
-    return {name: trees[name] for name in sorted(trees, key=order.__getitem__)}
-
-
-def groups() -> list[str]:
-    """The modules of cli/ that hold commands, in their ``ORDER`` (the order of ``--help``)."""
-    return list(_sources())
-
-
-@functools.cache
-def declared() -> dict[str, tuple[str, str]]:
-    """Every command: its name -> (its module, its help), read from the source of
-    ``groups()``, in their order: a function under ``@commands.command()`` (its ``name=`` or
-    its own name, dashed) and a sub-app under ``commands.add_typer(app, name=...)`` (the app's
-    ``help=``)."""
-    found = {}
-    for module, tree in _sources().items():
-        made = _assigned(tree)
-        for node in tree.body:
-            call = _on_commands(node)
-            if call is None:
-                continue
-            name = _keyword(call, "name")
-            if isinstance(node, ast.FunctionDef):
-                name = name or node.name.replace("_", "-")
-                found[name] = (module, ast.get_docstring(node) or "")
-            elif name is not None:  # commands.add_typer(sub_app, name=...)
-                made_by = made[ast.unparse(call.args[0])]
-                assert isinstance(made_by, ast.Call)
-                found[name] = (module, _keyword(made_by, "help") or "")
-    return found
-
-
-def _assigned(tree: ast.Module) -> dict[str, ast.expr]:
-    """What the top of a module assigns: name -> its expression."""
-    return {
-        node.targets[0].id: node.value
-        for node in tree.body
-        if isinstance(node, ast.Assign) and isinstance(node.targets[0], ast.Name)
-    }
-
-
-def _keyword(call: ast.Call, name: str) -> str | None:
-    """The text given to ``call`` as ``name=``, if it is."""
-    return next((ast.literal_eval(k.value) for k in call.keywords if k.arg == name), None)
-
-
-def _on_commands(node: ast.stmt) -> ast.Call | None:
-    """The ``commands.command(...)`` decorating ``node``, or the statement
-    ``commands.add_typer(...)``: ``node`` declares a command of its module."""
-    calls = [node.value] if isinstance(node, ast.Expr) else getattr(node, "decorator_list", [])
-    for call in calls:
-        if (
-            isinstance(call, ast.Call)
-            and isinstance(call.func, ast.Attribute)
-            and isinstance(call.func.value, ast.Name)
-            and call.func.value.id == "commands"
-            and call.func.attr in ("command", "add_typer")
-        ):
-            return call
-    return None
+from rlv_takeoff.cli.listing import declared
 
 
 @functools.cache

@@ -214,7 +214,7 @@ def analyse(
         ),
     ] = None,
     overrides: SetOption = None,
-    force: Annotated[bool, typer.Option("--force", help=force_help("analysis"))] = False,
+    force: Annotated[bool, typer.Option("--force", help=force_help("analyse"))] = False,
 ) -> None:
     """Loop analysis of the paper's laws along the run: gain, phase and delay margins at every
     crossing, Bode plots at the rotation, lift-off and climb, step responses
