@@ -10,10 +10,9 @@ import typing
 
 import pytest
 
-from rlv_takeoff.cli.reproduce import run_scenarios
 from rlv_takeoff.config import Scenario, load_scenario
 from rlv_takeoff.config.scenario import Guidance
-from rlv_takeoff.studies.paper import CLOCKS, deviations, finding
+from rlv_takeoff.studies.paper import CLOCKS, deviations, finding, run_scenarios
 from rlv_takeoff.views.figures import FIGURES
 from rlv_takeoff.views.report import write_report
 

@@ -364,7 +364,7 @@ def test_ctrl_c_after_the_results_were_written_says_so(tmp_path, monkeypatch):
     own_folder(out, "run")
     monkeypatch.setattr(SIMULATE, lambda *a: fake_result(outcome="success"))
     # while printing the table
-    monkeypatch.setattr("rlv_takeoff.views.report.format_value", interrupt)
+    monkeypatch.setattr("rlv_takeoff.studies.text.format_value", interrupt)
     result = runner.invoke(cli.app, ["run", "nominal", "--out", str(out)])
     assert result.exit_code == 130, result.output
     assert result.stderr.strip().splitlines() == [

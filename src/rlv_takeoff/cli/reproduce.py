@@ -1,21 +1,20 @@
 """The main job: run every paper scenario, then every study (``studies.studies()``: the
 campaign, the envelope, the scenarios beyond the paper, the field length, the controllers side
 by side), draw figures 7-17 from those folders, and write report.html; all of it built beside
-the output folder and swapped into its place at the end."""
+the output folder and swapped into its place at the end. The studies, the views and the
+files are imported by the functions: ``run`` reads the sizes below for the options of
+``reproduce`` and starts without them."""
 
 from __future__ import annotations
 
 from itertools import count
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from rlv_takeoff.files.results import RunResults, load_results, staged
-from rlv_takeoff.scenarios import PAPER_SCENARIOS
-from rlv_takeoff.studies import Plan, studies
-from rlv_takeoff.studies.paper import run_scenarios
 from rlv_takeoff.studies.progress import Progress, Tick, quiet
-from rlv_takeoff.views.figures import draw_all
-from rlv_takeoff.views.report import write_report
-from rlv_takeoff.views.sections import draw
+
+if TYPE_CHECKING:
+    from rlv_takeoff.files.results import RunResults
 
 DISPERSION_RUNS = 500  # cases of the built-in campaign that make demo runs
 ENVELOPE_POINTS = 5  # points per row of the envelope that make demo sweeps
@@ -35,6 +34,11 @@ def reproduce_paper(
     no study over many runs for a reduced run, ``t_end_s``), the figures and the report as
     the folder ``out`` (replaced only as ``results.check_output`` allows); ``progress`` is
     told of each of the ``reproduce_steps()`` steps when it is done (``Tick.done`` of them)."""
+    from rlv_takeoff.files.results import staged
+    from rlv_takeoff.studies import Plan, studies
+    from rlv_takeoff.studies.paper import run_scenarios
+    from rlv_takeoff.views.sections import draw
+
     plan = Plan(t_end_s, csv, campaign_runs, envelope_points, views=draw)
     done, total = count(1), reproduce_steps()
 
@@ -54,16 +58,25 @@ def reproduce_paper(
 def reproduce_steps() -> int:
     """How many steps ``reproduce_paper`` reports: each paper scenario, each study's steps
     and the figures with the report."""
+    from rlv_takeoff.scenarios import PAPER_SCENARIOS
+    from rlv_takeoff.studies import studies
+
     return len(PAPER_SCENARIOS) + sum(study.steps() for study in studies()) + 1
 
 
 def load_folder(out: Path) -> dict[str, RunResults]:
     """The results folders of a reproduce output, by scenario name."""
+    from rlv_takeoff.files.results import load_results
+    from rlv_takeoff.scenarios import PAPER_SCENARIOS
+
     return {name: load_results(out / name) for name in PAPER_SCENARIOS if (out / name).is_dir()}
 
 
 def figures_and_report(runs: dict[str, RunResults], out: Path) -> tuple[list[Path], Path]:
     """Draw every figure into out/figures and write out/report.html."""
+    from rlv_takeoff.views.figures import draw_all
+    from rlv_takeoff.views.report import write_report
+
     paths = draw_all(runs, out / "figures")
     figures = {int(p.stem[3:]): p for p in paths}
     return paths, write_report(runs, figures, out)

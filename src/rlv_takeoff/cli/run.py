@@ -22,9 +22,9 @@ from rlv_takeoff.cli.common import (
     writing,
 )
 from rlv_takeoff.cli.reproduce import DISPERSION_RUNS, ENVELOPE_POINTS
-from rlv_takeoff.config import ConfigError, Scenario
 
 if TYPE_CHECKING:
+    from rlv_takeoff.config import Scenario
     from rlv_takeoff.files.results import RunResults
 
 commands = group()
@@ -66,9 +66,10 @@ def run(
     force: Annotated[bool, typer.Option("--force", help=force_help("run"))] = False,
 ) -> None:
     """Run one scenario and write its results folder. Exits 1 if the takeoff fails."""
+    from rlv_takeoff.config import ConfigError
     from rlv_takeoff.files.results import write_results
     from rlv_takeoff.simulation import flight
-    from rlv_takeoff.views import report
+    from rlv_takeoff.studies.text import format_value
 
     sc, vehicle = load(scenario, overrides)
     with writing(out_dir, "run", force):
@@ -85,7 +86,7 @@ def run(
             table.add_row("failure_reason", m["failure_reason"])
         for key in RUN_ROWS:
             if m.get(key) is not None or (key in m and key in RUN_ROWS_ALWAYS):
-                table.add_row(key, report.format_value(m[key]))
+                table.add_row(key, format_value(m[key]))
         out.print(table)
         out.print(f"results in {out_dir}")
         if outcome not in ("success", "completed", "stopped"):
