@@ -111,7 +111,11 @@ def test_benchmark_reports_every_key(tmp_path):
         "peak_memory_MiB",
         "scaling",
         "cmpc",
+        "help_wall_s_median",
+        "help_target_s",
+        "run_command_wall_s_median",
+        "run_command_target_s",
     ):
         assert key in r
     assert r["nominal_sim_time_s"] > 90.0 and r["nominal_steps"] > 9000
-    assert "real-time factor" in result.output
+    assert "real-time factor" in result.output and "(target <= 1.5)" in result.output

@@ -6,6 +6,7 @@ real-time factors (simulated seconds per wall second) and as ratios, never as pa
 from __future__ import annotations
 
 import contextlib
+import functools
 import itertools
 import json
 import os
@@ -36,6 +37,10 @@ FIRST_RESULT = (
     "import rlv_takeoff as rt, resource; rt.simulate('nominal'); "
     "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)"
 )
+# the console script beside this Python, and issue 23's targets for what a user waits for
+COMMAND = Path(sys.executable).parent / "rlv-takeoff"
+HELP_TARGET_S = 0.3  # `rlv-takeoff --help`
+RUN_TARGET_S = 1.5  # `rlv-takeoff run nominal --no-csv`, the whole command, warm cache
 
 
 @dataclass(frozen=True)
@@ -124,6 +129,23 @@ def startup(runs: int = 3) -> tuple[Timing, float]:
     return timing, int(out[-1].strip().splitlines()[-1]) / 1024.0
 
 
+def command_line(help_runs: int = 5, run_runs: int = 3) -> tuple[Timing, Timing]:
+    """(wall time of ``rlv-takeoff --help``, of ``rlv-takeoff run nominal --no-csv`` into a
+    scratch folder, the whole command with a warm cache), each a new process of the console
+    script after a warm-up."""
+    with tempfile.TemporaryDirectory() as scratch:
+
+        def command(*args: str) -> Callable[[], Any]:
+            run = [str(COMMAND), *args]
+            return functools.partial(
+                subprocess.run, run, check=True, capture_output=True, cwd=scratch
+            )
+
+        shown = time_it(command("--help"), help_runs)
+        flown = time_it(command("run", "nominal", "--out", "run", "--no-csv"), run_runs)
+    return shown, flown
+
+
 def first_compilation() -> float:
     """Time of a new process to its first result with an empty compilation cache [s]."""
     with tempfile.TemporaryDirectory() as cache:
@@ -187,7 +209,7 @@ def run_benchmark(
     """Every measurement of docs/performance.md, as a dict (the keys of results.json);
     ``progress`` is told of each measurement as it starts (``Tick.done``: those done)."""
     scenario, vehicle = load_scenario("nominal")
-    count, total = itertools.count(), 8 if cold else 7
+    count, total = itertools.count(), 9 if cold else 8
 
     def tell(what: str) -> None:
         progress(Tick(what, next(count), total))
@@ -219,6 +241,10 @@ def run_benchmark(
     tell("start-up with a warm cache")
     start, rss = startup()
     res["startup_s"], res["peak_memory_MiB"] = start.median_s, rss
+    tell("the command line: --help and run")
+    shown, flown = command_line()
+    res["help_wall_s_median"], res["help_target_s"] = shown.median_s, HELP_TARGET_S
+    res["run_command_wall_s_median"], res["run_command_target_s"] = flown.median_s, RUN_TARGET_S
     if cold:
         tell("first compilation (empty cache)")
         res["first_compilation_s"] = first_compilation()
@@ -304,6 +330,14 @@ def table_rows(r: dict[str, Any]) -> list[tuple[str, str]]:
         ("logging at every step vs off", f"+{r['logging_overhead'] * 100:.0f} %"),
         ("new process to first result, warm cache [s]", f"{r['startup_s']:.2f}"),
         ("peak memory of that process [MiB]", f"{r['peak_memory_MiB']:.0f}"),
+        (
+            "`rlv-takeoff --help`, median of 5 [s]",
+            f"{r['help_wall_s_median']:.2f} (target <= {r['help_target_s']})",
+        ),
+        (
+            "`rlv-takeoff run nominal --no-csv`, warm, median of 3 [s]",
+            f"{r['run_command_wall_s_median']:.2f} (target <= {r['run_command_target_s']})",
+        ),
     ]
     for case, c in r.get("cmpc", {}).items():
         rows.append(
