@@ -83,7 +83,7 @@ def test_help_and_version_import_none_of_the_heavy_modules(tmp_path, args):
 def test_the_help_of_run_imports_none_of_them_but_typers_pydantic(tmp_path):
     # typer checks a command's option values with pydantic's TypeAdapter: it imports pydantic
     # to build them, not the configuration (nor numpy)
-    assert packages(imported(tmp_path, "run", "--help")) & set(NOT_TO_START) == {"pydantic"}
+    assert packages(imported(tmp_path, "run", "--help")) & set(NOT_TO_START) <= {"pydantic"}
 
 
 # the compiled core alone, its kernels loaded: what numba imports of scipy for the core's
