@@ -80,10 +80,12 @@ def test_help_and_version_import_none_of_the_heavy_modules(tmp_path, args):
     assert packages(imported(tmp_path, *args)) & set(NOT_TO_START) == set()
 
 
-def test_the_help_of_run_imports_none_of_them_but_typers_pydantic(tmp_path):
+@pytest.mark.parametrize("command", [["run"], ["reproduce"], ["campaign", "run"]])
+def test_the_help_of_a_command_imports_none_of_them_but_typers_pydantic(tmp_path, command):
     # typer checks a command's option values with pydantic's TypeAdapter: it imports pydantic
     # to build them, not the configuration (nor numpy)
-    assert packages(imported(tmp_path, "run", "--help")) & set(NOT_TO_START) <= {"pydantic"}
+    found = packages(imported(tmp_path, *command, "--help"))
+    assert found & set(NOT_TO_START) <= {"pydantic"}
 
 
 # the compiled core alone, its kernels loaded: what numba imports of scipy for the core's

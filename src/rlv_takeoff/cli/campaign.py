@@ -1,7 +1,8 @@
 """``rlv-takeoff campaign``: run a campaign spec into a campaign folder (resumable), redraw its
 report, fly one case again. A user mistake is one line on stderr and exit 2; Ctrl-C is one
 line and exit 130, the finished chunks kept for ``--resume``. The campaign modules (scipy,
-matplotlib) are imported by the commands, so that other commands start without them."""
+matplotlib), the configuration and the files (pandas) are imported by the commands, so that
+other commands, and the help of these, start without them."""
 
 from __future__ import annotations
 
@@ -24,8 +25,6 @@ from rich.progress import (
 from rich.text import Text
 
 from rlv_takeoff.cli.common import err, fail, group
-from rlv_takeoff.config import ConfigError
-from rlv_takeoff.files.results import OutputPathError, check_output, write_results
 from rlv_takeoff.studies.campaign import CASES
 from rlv_takeoff.studies.progress import Tick
 
@@ -153,6 +152,8 @@ def run(
 ) -> None:
     """Run a campaign: one row per case in OUT/runs, then the kept time series and the
     report."""
+    from rlv_takeoff.config import ConfigError
+    from rlv_takeoff.files.results import OutputPathError
     from rlv_takeoff.studies.campaign import store
     from rlv_takeoff.studies.campaign.execute import CampaignError
     from rlv_takeoff.studies.campaign.spec import Campaign, load_spec, with_runs
@@ -199,6 +200,7 @@ def run(
 @campaign_app.command()
 def report(out_dir: OutArg) -> None:
     """Write OUT/report.html again from the campaign folder's files (nothing is simulated)."""
+    from rlv_takeoff.files.results import OutputPathError
     from rlv_takeoff.views.campaign import write_report
 
     try:
@@ -224,6 +226,8 @@ def rerun(
 ) -> None:
     """Fly one case of a campaign again, with its whole time series, into a results folder:
     the same inputs and code give the same metrics. Exits 1 if that takeoff fails."""
+    from rlv_takeoff.config import ConfigError
+    from rlv_takeoff.files.results import OutputPathError, check_output, write_results
     from rlv_takeoff.studies.campaign.runner import rerun_case
 
     try:
