@@ -40,6 +40,9 @@ MODES = {
     "nominal-program": lay.Mode.NOMINAL_PROGRAM,
 }
 
+# the tables of standard normals drawn from a seed alone (``normals``): the seed's key and the
+# table's columns, by the table's name in ``tab`` (its ``Par.<name>_off`` and ``_n``)
+NORMALS = {"turb": ("wind.turbulence_seed", lay.N_TURB), "rand": ("sensors.seed", 2 * lay.N_S)}
 # the ``Par.sched_*`` offsets of each ``Schedules`` table
 SCHEDULE_KEYS = (
     ("pg", "pitch_ground"),
@@ -228,7 +231,7 @@ def _tables(
     # one row of standard normals per integration step (as many as the loop takes), drawn
     # here from the seed alone: the same turbulence in any process and for any worker count
     steps = int(s.run.t_end_s / s.run.dt_s + 0.5) if s.wind.turbulence != "none" else 0
-    put("turb", standard_normals(s.wind.turbulence_seed, steps, lay.N_TURB), steps)
+    put("turb", normals(s, "turb", steps), steps)
     for key, Q in (("mpc", s.mpc.Q), ("latmpc", s.lateral.Q)):
         g = mpc_first_row(s.mpc.horizon_steps, s.control.period_s, Q)
         offsets[f"{key}_sum_g"] = float(g.sum())
@@ -257,7 +260,7 @@ def _tables(
     # the noise of each channel, then its bias's driving noise; none for perfect sensors.
     # The rows fill in order, so a longer run draws the same first rows.
     rows = int(s.run.t_end_s / s.control.period_s) + 2 if sensing else 0
-    put("rand", standard_normals(s.sensors.seed, rows, 2 * lay.N_S), rows)
+    put("rand", normals(s, "rand", rows), rows)
     for plane, prm, mem in zip(("pitch", "lat"), laws.prm, laws.mem, strict=True):
         put(f"user_{plane}_prm", prm, prm.size)
         put(f"user_{plane}_mem", mem, mem.size)
@@ -279,6 +282,13 @@ def standard_normals(seed: int, rows: int, width: int) -> np.ndarray:
     """A (rows, width) table of standard normals drawn from ``seed`` alone (the turbulence's,
     the sensors'): the same in any process and for any worker count."""
     return np.random.default_rng(seed).standard_normal((rows, width))
+
+
+def normals(s: Scenario, table: str, rows: int) -> np.ndarray:
+    """``rows`` rows of the table of standard normals ``table`` (of ``NORMALS``), drawn from
+    its seed in ``s``."""
+    key, width = NORMALS[table]
+    return standard_normals(value_at(s, key), rows, width)
 
 
 def initial_state(s: Scenario, v: Vehicle) -> tuple[np.ndarray, np.ndarray]:
@@ -352,3 +362,122 @@ def pack(
     p = _params(scenario, vehicle, offsets, nominal)
     x0, d0 = initial_state(scenario, vehicle)
     return Packed(p=p, tab=tab, x0=x0, d0=d0)
+
+
+# ------------------------------------------------------------------ array overrides ----
+# The keys whose value reaches a run only as numbers in its arrays: not through the nominal's
+# design (flown without uncertainty, wind, ground effect or sensors, from rest on the centreline
+# of a runway of its own: ``nominal.design_scenario``) nor the gain tables designed on it, and
+# changing the size of no array. Each lands where ``pack`` puts it: the ``Par`` members
+# declared with the key (through ``si``), the initial state (``initial_state``: the mass
+# multiplier, the start, the crosswind's blowing at the start) or the table of normals drawn
+# from the seed (``NORMALS``). ``Overrides`` writes them into a packed base.
+ARRAY_KEYS = (
+    "uncertainty.lift",
+    "uncertainty.drag",
+    "uncertainty.pitch_moment",
+    "uncertainty.thrust",
+    "uncertainty.mass",
+    "ground_effect.delta",
+    "ground_effect.H_ge_m",
+    "wind.speed_mps",
+    "wind.from_deg",
+    "wind.shear_z0_m",
+    "wind.crosswind_mps",
+    "wind.crosswind_onset_H_m",
+    "wind.gust.amplitude_mps",
+    "wind.gust.length_m",
+    "wind.gust.start_X_m",
+    "wind.turbulence_seed",
+    "initial.X_m",
+    "initial.Y_m",
+    "initial.yaw_deg",
+    "runway.length_m",
+    "sensors.seed",
+)
+
+
+def _field_check(key: str) -> Any:
+    """A validator of one value of ``key`` alone, as the scenario's model checks it (its type
+    and bounds, strictly)."""
+    from pydantic import ConfigDict, TypeAdapter  # the shell's, on first use
+
+    model: Any = Scenario
+    *path, name = key.split(".")
+    for part in path:
+        model = model.model_fields[part].annotation
+    info = model.model_fields[name]
+    config = ConfigDict(strict=True, allow_inf_nan=False)
+    return TypeAdapter(info.rebuild_annotation(), config=config)
+
+
+def _replaced(model: Any, key: str, value: Any) -> Any:
+    """``model`` with the dotted ``key`` set to ``value``: copies along its path, unvalidated
+    (``Overrides`` checks the value)."""
+    head, _, rest = key.partition(".")
+    inner = value if not rest else _replaced(getattr(model, head), rest, value)
+    return model.model_copy(update={head: inner})
+
+
+class Overrides:
+    """The arrays of ``scenario`` with other values of some of its ``ARRAY_KEYS``, written into
+    copies of its packed arrays (``packed``, ``pack``'s of the validated ``scenario``) where
+    ``pack`` puts them, with no scenario validated or packed: ``pack``'s arrays of the scenario
+    with those values, bit for bit.
+
+    Parameters
+    ----------
+    scenario, vehicle : Scenario, Vehicle
+        Validated (``load.validate_scenario``); ``packed`` is theirs.
+    packed : Packed
+        ``pack``'s arrays of them (with the nominal and gain tables they fly).
+    keys : sequence of str
+        The keys ``arrays`` is given values of, each in ``ARRAY_KEYS`` (else ``ValueError``).
+    """
+
+    def __init__(
+        self, scenario: Scenario, vehicle: Vehicle, packed: Packed, keys: tuple[str, ...]
+    ) -> None:
+        unknown = [key for key in keys if key not in ARRAY_KEYS]
+        if unknown:
+            raise ValueError(f"not array keys: {unknown} (pack.ARRAY_KEYS)")
+        self.keys = tuple(keys)
+        self._scenario, self._vehicle, self._packed = scenario, vehicle, packed
+        self._checks = {key: _field_check(key) for key in keys}
+        self._par = {key: [m for m in lay.Par if m.key == key] for key in keys}
+        p = packed.p
+        self._normals = {  # the tables drawn from a seed given: (key, table, rows, offset)
+            key: (table, int(p[lay.Par[f"{table}_n"]]), int(p[lay.Par[f"{table}_off"]]))
+            for table, (key, _) in NORMALS.items()
+            if key in keys
+        }
+
+    def arrays(self, values: dict[str, Any]) -> Packed:
+        """The arrays with ``values`` (a value of every key); ``ConfigError`` for a value the
+        scenario does not allow (its type or bounds; a start the gear cannot hold)."""
+        from pydantic import ValidationError
+
+        from rlv_takeoff.config.errors import describe
+
+        s, base = self._scenario, self._packed
+        p, tab = base.p.copy(), base.tab
+        for key in self.keys:
+            value = values[key]
+            try:
+                self._checks[key].validate_python(value)
+            except ValidationError as exc:  # in the words of ``load.override``'s
+                origin = f"scenario '{s.name}' with overrides"
+                raise ConfigError(describe(exc.errors(), origin, tuple(key.split(".")))) from None
+            for member in self._par[key]:
+                p[member] = si(key, value)
+            s = _replaced(s, key, value)
+        for table, rows, off in self._normals.values():
+            if rows:
+                width = NORMALS[table][1]
+                tab = tab.copy() if tab is base.tab else tab
+                tab[off : off + rows * width] = normals(s, table, rows).ravel()
+        try:  # the start checks, in the words of ``load.validate_scenario``'s
+            x0, d0 = initial_state(filled(s, self._vehicle), self._vehicle)
+        except ConfigError as exc:
+            raise ConfigError(f"scenario '{s.name}': {exc}") from None
+        return Packed(p=p, tab=tab, x0=x0, d0=d0)
