@@ -25,8 +25,10 @@ from rlv_takeoff.cli.main import app
 from rlv_takeoff.config import ConfigError, load_scenario, override
 from rlv_takeoff.config.keys import nest
 from rlv_takeoff.studies.campaign import store
+from rlv_takeoff.studies.campaign.cases import Job
+from rlv_takeoff.studies.campaign.cases import row as table_row
 from rlv_takeoff.studies.campaign.effect import check_effect
-from rlv_takeoff.studies.campaign.execute import CampaignError, Job
+from rlv_takeoff.studies.campaign.execute import CampaignError
 from rlv_takeoff.studies.campaign.spec import MAX_RUNS, load_spec, spread
 from rlv_takeoff.studies.campaign.stats import KEY_METRICS
 from rlv_takeoff.studies.envelope import ROWS, Row, sweep, values
@@ -219,7 +221,7 @@ def campaign_folder(spec: Path, out: Path, cases: int | None = None, **columns) 
     store.prepare(out, campaign.document(), resume=False)
     job = Job(campaign.scenario, campaign.spec.name, campaign.spec.seed, 60.0, "core")
     rows = [
-        execute.row(
+        table_row(
             job,
             case,
             {"uncertainty.lift": 1.0},

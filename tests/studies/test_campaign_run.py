@@ -26,8 +26,8 @@ from rlv_takeoff import (
 )
 from rlv_takeoff.cli.main import app
 from rlv_takeoff.core._jit import CACHE_DIR, core_digest
-from rlv_takeoff.studies.campaign import execute, read_table
-from rlv_takeoff.studies.campaign.execute import Job, run_case
+from rlv_takeoff.studies.campaign import cases, read_table
+from rlv_takeoff.studies.campaign.cases import Job, run_case
 from rlv_takeoff.studies.campaign.runner import unfinished
 from rlv_takeoff.studies.campaign.spec import load_spec
 from rlv_takeoff.views.campaign import report_section
@@ -231,11 +231,11 @@ def test_a_case_that_raises_or_runs_too_long_is_a_row(monkeypatch):
     def boom(scenario):
         raise ZeroDivisionError("in the model")
 
-    monkeypatch.setattr(execute, "simulate", boom)
+    monkeypatch.setattr(cases, "simulate", boom)
     row = run_case(job, campaign.base, 5, {"uncertainty.lift": 1.0})
     assert row["status"] == "error" and row["failure_reason"] == "ZeroDivisionError: in the model"
     assert row["success"] is False and row["case"] == 5 and row["uncertainty.lift"] == 1.0
-    monkeypatch.setattr(execute, "simulate", lambda scenario: time.sleep(0.02))
+    monkeypatch.setattr(cases, "simulate", lambda scenario: time.sleep(0.02))
     slow = Job(campaign.scenario, "t", 1, 0.01, core_digest())
     assert run_case(slow, campaign.base, 0, {})["status"] == "timeout"
 

@@ -152,7 +152,7 @@ def test_a_saltelli_sample_has_the_layout_of_salib():
 def test_a_seed_is_an_integer_that_validates_as_one(sampling):
     """{ dist = "seed" }: integers in [0, 2^31), distinct across cases, that a scenario's int
     key takes (strict validation refuses a float), in an integer column."""
-    from rlv_takeoff.studies.campaign.execute import case_scenario
+    from rlv_takeoff.studies.campaign.cases import case_scenario
     from rlv_takeoff.studies.campaign.runner import chunks, input_types
 
     c = campaign(runs=64, sampling=sampling, dispersions={"wind.turbulence_seed": {"dist": "seed"}})

@@ -6,6 +6,7 @@ body is also an HTML fragment (``report_section``) for other reports to embed.""
 from __future__ import annotations
 
 import html
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -15,7 +16,7 @@ from matplotlib.figure import Figure
 
 from rlv_takeoff.files.results import OutputPathError, write_atomic
 from rlv_takeoff.studies.campaign import runner, stats
-from rlv_takeoff.studies.campaign.execute import NOT_SIMULATED
+from rlv_takeoff.studies.campaign.cases import NOT_SIMULATED
 from rlv_takeoff.studies.campaign.spec import Campaign, CampaignSpec, stored_campaign
 from rlv_takeoff.studies.campaign.store import (
     KIND,
@@ -24,7 +25,7 @@ from rlv_takeoff.studies.campaign.store import (
     read_document,
     read_table,
 )
-from rlv_takeoff.studies.progress import Progress
+from rlv_takeoff.studies.progress import Progress, Tick, quiet
 from rlv_takeoff.views.html import html_table, png_figure
 
 _CSS = """body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;color:#222}
@@ -32,15 +33,17 @@ table{border-collapse:collapse;font-size:0.85em;margin:0.5em 0}td,th{border:1px 
 padding:3px 6px;text-align:right}th{background:#f0f0f0}td:first-child{text-align:left}
 img{max-width:100%}.note{color:#555;font-size:0.9em}"""
 _SCATTER_KEYS, _SCATTER_METRICS = 8, 6
+REPORT_STEP = "report"  # the step of the report's parts in a campaign's ``Tick``s
 
 
 def _measured(table: pd.DataFrame) -> list[tuple[str, str]]:
     return [(m, label) for m, label in stats.KEY_METRICS if m in table.columns]
 
 
-def report_section(out: Path | str) -> str:
+def report_section(out: Path | str, progress: Progress = quiet) -> str:
     """The campaign report of the folder ``out`` as an HTML fragment (headings, tables and
-    embedded figures), computed from its files."""
+    embedded figures), computed from its files; ``progress`` hears of each part made
+    (``Tick("report", done, total)``)."""
     out = Path(out)
     campaign = stored_campaign(out)
     table = read_table(out)
@@ -51,12 +54,20 @@ def report_section(out: Path | str) -> str:
         _setup(campaign, table),
     ]
     if table.empty:
+        progress(Tick(REPORT_STEP, 1, 1))
         return "\n".join([*parts, "<p>No case has finished yet.</p>"])
-    parts += [_success(table), _metrics(table)]
-    parts += [png_figure(_distributions(table), "distributions"), _sensitivity(campaign, table)]
-    if campaign.spec.grid:
-        parts.append(_grid(campaign, table))
-    parts += [_kept(out, table), _assumptions()]
+    makers: list[Callable[[], str]] = [
+        lambda: _success(table),
+        lambda: _metrics(table),
+        lambda: png_figure(_distributions(table), "distributions"),
+        lambda: _sensitivity(campaign, table),
+        *([lambda: _grid(campaign, table)] if campaign.spec.grid else []),
+        lambda: _kept(out, table) + _assumptions(),
+    ]
+    progress(Tick(REPORT_STEP, 0, len(makers)))
+    for done, make in enumerate(makers, 1):
+        parts.append(make())
+        progress(Tick(REPORT_STEP, done, len(makers)))
     return "\n".join(p for p in parts if p)
 
 
@@ -86,14 +97,15 @@ def run_campaign(
     )
 
 
-def write_report(out: Path | str) -> Path:
-    """Write OUT/report.html (self-contained) from the campaign folder's files."""
+def write_report(out: Path | str, progress: Progress = quiet) -> Path:
+    """Write OUT/report.html (self-contained) from the campaign folder's files, telling
+    ``progress`` of its parts (``report_section``)."""
     out = Path(out)
     read_document(out)
     name = html.escape(stored_campaign(out).spec.name)
     page = (
         f"<!doctype html><html><head><meta charset='utf-8'><title>rlv-takeoff {KIND}: "
-        f"{name}</title><style>{_CSS}</style></head><body>\n{report_section(out)}\n"
+        f"{name}</title><style>{_CSS}</style></head><body>\n{report_section(out, progress)}\n"
         "</body></html>\n"
     )
     path = out / REPORT
@@ -145,7 +157,8 @@ def _success(table: pd.DataFrame) -> str:
 
 def _convergence(flags: np.ndarray) -> Figure:
     c = stats.convergence(flags)
-    fig = Figure(figsize=(7, 3), layout="constrained")
+    fig = Figure(figsize=(7, 3))
+    fig.subplots_adjust(left=0.1, right=0.98, bottom=0.17, top=0.9)  # no layout engine: slow
     ax = fig.add_subplot()
     ax.fill_between(c["n"], c["low"], c["high"], alpha=0.3, label="Wilson 95 %")
     ax.plot(c["n"], c["p"], label="estimate")
@@ -200,9 +213,12 @@ def _metrics(table: pd.DataFrame) -> str:
 
 
 def _distributions(table: pd.DataFrame) -> Figure:
+    """A histogram (failures stacked in red) over the empirical CDF of each key metric, the
+    two on one scale, shown once below (every axis's ticks cost more than its bars)."""
     measured = _measured(table)
     flags = stats.success_flags(table)
-    fig = Figure(figsize=(3.2 * len(measured), 5.2), layout="constrained")
+    fig = Figure(figsize=(3.2 * len(measured), 5.2))
+    fig.subplots_adjust(left=0.04, right=0.99, bottom=0.09, top=0.9, wspace=0.2, hspace=0.1)
     axes = fig.subplots(2, len(measured), squeeze=False)
     for j, (metric, label) in enumerate(measured):
         x = table[metric].to_numpy(float)
@@ -219,14 +235,19 @@ def _distributions(table: pd.DataFrame) -> Figure:
             label=["success", "failure"],
         )
         axes[0, j].set_title(label, fontsize=8)
-        axes[0, j].legend(fontsize=6)
+        axes[0, j].set(xlim=(bins[0], bins[-1]), xticks=[])
         xs = np.sort(x[ok])
         axes[1, j].step(xs, np.arange(1, xs.size + 1) / xs.size, where="post")
         lower, upper, m = stats.tolerance_bounds(xs)
         if m:
             for bound in (lower, upper):
                 axes[1, j].axvline(bound, color="k", ls="--", lw=0.8)
-        axes[1, j].set(xlabel=label, ylabel="CDF")
+        axes[1, j].set(xlim=(bins[0], bins[-1]), xlabel=label, ylim=(0.0, 1.02))
+        axes[1, j].locator_params(axis="x", nbins=4)
+        if j:
+            axes[1, j].set_yticks([])
+    axes[1, 0].set_ylabel("CDF")
+    axes[0, 0].legend(fontsize=6, loc="upper left")
     fig.suptitle(
         "Distributions (top, failures in red) and empirical CDFs with the 95/95 bounds (dashed)",
         fontsize=9,
@@ -273,16 +294,25 @@ def _sensitivity(campaign: Campaign, table: pd.DataFrame) -> str:
 
 
 def _scatter(table: pd.DataFrame, keys: list[str], metrics: list[str]) -> Figure:
+    """The key metrics (rows, y) against the dispersed keys (columns, x): a panel each, the
+    scales shared along a row and a column and shown once, at the left and at the bottom
+    (every axis's ticks cost more than its points)."""
     flags = stats.success_flags(table)
-    height = 2.2 * len(keys) + 0.8
-    fig = Figure(figsize=(2.6 * max(1, len(metrics)), height))
-    axes = fig.subplots(len(keys), max(1, len(metrics)), squeeze=False)
+    rows, cols = max(1, len(metrics)), len(keys)
+    height, width = 1.9 * rows + 1.0, 2.2 * cols + 0.8
+    fig = Figure(figsize=(width, height))
+    axes = fig.subplots(rows, cols, squeeze=False)
     fig.subplots_adjust(
-        left=0.05, right=0.99, bottom=0.5 / height, top=1 - 0.8 / height, wspace=0.3, hspace=0.55
+        left=0.6 / width,
+        right=1 - 0.1 / width,
+        bottom=0.55 / height,
+        top=1 - 0.55 / height,
+        wspace=0.08,
+        hspace=0.08,
     )  # a constrained layout of many axes is slow
-    for i, key in enumerate(keys):
+    for j, key in enumerate(keys):
         x = table[key].to_numpy(float)
-        for j, metric in enumerate(metrics):
+        for i, metric in enumerate(metrics):
             ax, y = axes[i, j], table[metric].to_numpy(float)
             ok = np.isfinite(y)
             ax.plot(x[ok & flags], y[ok & flags], ".", ms=2, alpha=0.5, color="tab:blue")
@@ -294,12 +324,20 @@ def _scatter(table: pd.DataFrame, keys: list[str], metrics: list[str]) -> Figure
                 color="tab:red",
                 transform=ax.get_xaxis_transform(),
             )  # failures without the metric
+            ax.set(xlim=_limits(x), ylim=_limits(y))
             ax.tick_params(labelsize=6)
-            ax.set_xlabel(key, fontsize=6, labelpad=1)
-            if i == 0:
-                ax.set_title(metric, fontsize=7)
+            if i == rows - 1:
+                ax.locator_params(axis="x", nbins=3)
+                ax.set_xlabel(key, fontsize=6, labelpad=1)
+            else:
+                ax.set_xticks([])
+            if j == 0:
+                ax.locator_params(axis="y", nbins=4)
+                ax.set_ylabel(metric, fontsize=6, labelpad=1)
+            else:
+                ax.set_yticks([])
     fig.suptitle(
-        "Each dispersed key (rows, x axis) against the key metrics (columns, y axis): "
+        "The key metrics (rows, y axis) against each dispersed key (columns, x axis): "
         "successes blue, failures red (ticks at the bottom: failures that did not "
         "measure the metric)",
         fontsize=8,
@@ -307,6 +345,16 @@ def _scatter(table: pd.DataFrame, keys: list[str], metrics: list[str]) -> Figure
         va="top",
     )
     return fig
+
+
+def _limits(values: np.ndarray) -> tuple[float, float]:
+    """The range of the finite ``values`` with a margin of 5 % (1 about a constant value)."""
+    finite = values[np.isfinite(values)]
+    if finite.size == 0:
+        return 0.0, 1.0
+    lo, hi = float(finite.min()), float(finite.max())
+    margin = 0.05 * (hi - lo) or 0.5 * max(1.0, abs(lo))
+    return lo - margin, hi + margin
 
 
 def _grid(campaign: Campaign, table: pd.DataFrame) -> str:

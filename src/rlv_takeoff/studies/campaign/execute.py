@@ -1,11 +1,10 @@
-"""Running chunks of cases: one case is a row whatever happens to it; chunks go to persistent
-worker processes on this machine (warmed once: compiled core loaded, nominal designed and kept
-in ``nominal.cached_design`` across chunks, BLAS on one thread) or to a dask.distributed
-cluster. The results come back to the caller one finished chunk at a time."""
+"""Running chunks of cases: one case is a row whatever happens to it (``cases``); chunks go to
+persistent worker processes on this machine (warmed once: compiled core loaded, the base
+designed and packed, BLAS on one thread) or to a dask.distributed cluster. The results come
+back to the caller one finished chunk at a time."""
 
 from __future__ import annotations
 
-import json
 import multiprocessing as mp
 import os
 import signal
@@ -14,39 +13,35 @@ from collections import deque
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
-from functools import lru_cache
 from itertools import islice
 from multiprocessing.connection import Connection, wait
 from typing import Any
 
 from threadpoolctl import threadpool_limits
 
-from rlv_takeoff.config import ConfigError, Scenario, load_vehicle, override
-from rlv_takeoff.config.keys import nest
+from rlv_takeoff.config import ConfigError, override
 from rlv_takeoff.core._jit import core_digest
+from rlv_takeoff.files.results import write_results
 from rlv_takeoff.simulation.flight import simulate
+from rlv_takeoff.studies.campaign.cases import (
+    CRASHED,
+    Job,
+    case_row,
+    metrics_base,
+    outcome_row,
+    packed_base,
+    row,
+    series,
+    timeout,
+)
+from rlv_takeoff.studies.campaign.cases import job_scenario as job_scenario  # the envelope's
 
 GRACE_S = 0.5  # a case still running this long past its limit is stopped by the parent
 POLL_S = 0.2
-# row statuses of cases that did not give a simulation result
-INVALID, ERROR, TIMEOUT, CRASHED = "invalid", "error", "timeout", "crashed"
-NOT_SIMULATED = (INVALID, ERROR, TIMEOUT, CRASHED)
 
 
 class CampaignError(RuntimeError):
     """The campaign cannot go on (no worker starts, a cluster runs another core)."""
-
-
-@dataclass(frozen=True)
-class Job:
-    """What every worker needs: the resolved base scenario (JSON tables), the campaign's name
-    and seed, the per-case time limit and the core the cases must run on."""
-
-    scenario: dict[str, Any]
-    name: str
-    seed: int
-    time_limit_s: float
-    core: str
 
 
 @dataclass(frozen=True)
@@ -61,61 +56,16 @@ class Chunk:
 
 
 Done = Callable[[Chunk, list[dict[str, Any]]], None]
+# a case flown again with its time series into a results folder: (case, inputs, folder)
+Kept = tuple[int, dict[str, Any], str]
+Told = Callable[[int], None]  # hears of each kept case written
+KeepSeries = Callable[[list[Kept], Told], None]
 
 
-def case_scenario(base: Scenario, name: str, case: int, inputs: dict[str, Any]) -> Scenario:
-    """Case ``case`` of campaign ``name``: ``base`` with its varied keys, validated."""
-    return override(base, **nest({"name": f"{name} case {case}", **inputs}))
-
-
-def outcome_row(status: str, message: str) -> dict[str, Any]:
-    """The metrics of a case that gave no simulation result."""
-    return {"outcome": "failure", "success": False, "status": status, "failure_reason": message}
-
-
-def run_case(job: Job, base: Scenario, case: int, inputs: dict[str, Any]) -> dict[str, Any]:
-    """One case as a table row: its inputs, the metrics of its run (or why there are none:
-    'invalid' for a configuration error, 'error' for an exception, 'timeout' past the time
-    limit) and its wall time."""
-    t0 = time.perf_counter()
-    try:
-        metrics = simulate(case_scenario(base, job.name, case, inputs)).metrics
-    except ConfigError as exc:
-        metrics = outcome_row(INVALID, str(exc))
-    except Exception as exc:  # a case that raises is a row; the campaign goes on
-        metrics = outcome_row(ERROR, f"{type(exc).__name__}: {exc}")
-    wall_s = time.perf_counter() - t0
-    return row(job, case, inputs, timeout(job) if wall_s > job.time_limit_s else metrics, wall_s)
-
-
-def row(
-    job: Job, case: int, inputs: dict[str, Any], metrics: dict[str, Any], wall_s: float | None
-) -> dict[str, Any]:
-    """A table row: the case, the campaign seed, the inputs, the metrics, the wall time."""
-    return {"case": case, "seed": job.seed, **inputs, **metrics, "wall_s": wall_s}
-
-
-def timeout(job: Job) -> dict[str, Any]:
-    """The metrics of a case past the time limit."""
-    return outcome_row(TIMEOUT, f"ran past the time limit of {job.time_limit_s:g} s")
-
-
-def job_scenario(scenario: Scenario) -> dict[str, Any]:
-    """``scenario`` as the JSON tables a worker rebuilds it from (``base_of``), its vehicle
-    written out, so that it runs the same in any folder and on any machine."""
-    tables = scenario.model_dump(mode="json", exclude_none=True)
-    vehicle = load_vehicle(scenario.vehicle).model_dump(mode="json")
-    return {**tables, "vehicle": {"base": "default", **vehicle}}
-
-
-@lru_cache(maxsize=4)
-def _base(scenario_json: str) -> Scenario:
-    return Scenario.model_validate(json.loads(scenario_json))
-
-
-def base_of(job: Job) -> Scenario:
-    """The job's base scenario, validated once per process."""
-    return _base(json.dumps(job.scenario, sort_keys=True))
+def write_series(job: Job, kept: Kept) -> None:
+    """Fly a kept case with its time series into its results folder (Parquet only)."""
+    case, inputs, folder = kept
+    write_results(series(job, case, inputs), folder, csv=False)
 
 
 def run_chunk(job: Job, chunk: Chunk) -> list[dict[str, Any]]:
@@ -125,9 +75,8 @@ def run_chunk(job: Job, chunk: Chunk) -> list[dict[str, Any]]:
             f"a worker runs rlv-takeoff core {core_digest()}, the campaign "
             f"core {job.core}: install the same version on every worker"
         )
-    base = base_of(job)
     with threadpool_limits(limits=1):
-        return [run_case(job, base, case, chunk.inputs(j)) for j, case in enumerate(chunk.cases)]
+        return [case_row(job, case, chunk.inputs(j)) for j, case in enumerate(chunk.cases)]
 
 
 # ------------------------------------------------------------------ this machine's cores ----
@@ -141,8 +90,9 @@ def _worker_main(conn: Connection, job: Job) -> None:
     """A persistent worker: warm up, then run the chunks it is sent, a row per case."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
     limit_blas()
-    base = base_of(job)
-    try:  # one step: loads the compiled core and designs the base's nominal (cached_design)
+    try:  # loads the compiled core, designs and packs the base (one step of it flown)
+        packed_base(job)
+        base = metrics_base(job)
         simulate(override(base, run={"t_end_s": base.run.dt_s}))
     except Exception:  # the cases will say it: each is an 'error' row
         pass
@@ -154,8 +104,15 @@ def _worker_main(conn: Connection, job: Job) -> None:
             return
         if chunk is None:
             return
+        if isinstance(chunk, tuple):  # a kept case: its error, if any, is the parent's
+            try:
+                write_series(job, chunk)
+                conn.send(("kept", chunk[0], None))
+            except Exception as exc:
+                conn.send(("kept", chunk[0], exc))
+            continue
         for j, case in enumerate(chunk.cases):
-            conn.send(run_case(job, base, case, chunk.inputs(j)))
+            conn.send(case_row(job, case, chunk.inputs(j)))
 
 
 @dataclass
@@ -185,6 +142,7 @@ class _Slot:
     ready: bool = False
     task: _Task | None = None
     since: float = 0.0
+    kept: Kept | None = None  # the kept case it flies
 
 
 def _start(ctx: Any, job: Job) -> _Slot:
@@ -202,11 +160,19 @@ def _stop(slot: _Slot) -> None:
     slot.conn.close()
 
 
-def run_local(job: Job, chunks: Iterator[Chunk], workers: int, done: Done) -> None:
+def run_local(
+    job: Job,
+    chunks: Iterator[Chunk],
+    workers: int,
+    done: Done,
+    after: Callable[[KeepSeries], None] | None = None,
+) -> None:
     """Run ``chunks`` on ``workers`` persistent processes of this machine, calling ``done``
-    for each finished chunk. A case that kills its worker is run again in a new one; if it
-    kills that one too it is a row 'crashed'. A case past its time limit is stopped there
-    (the worker is replaced) and is a row 'timeout'. Rows do not depend on ``workers``."""
+    for each finished chunk, then ``after`` with a ``KeepSeries`` that flies kept cases on the
+    same warm processes, each writing its own folder. A case that kills its worker is run
+    again in a new one; if it kills that one too it is a row 'crashed'. A case past its time
+    limit is stopped there (the worker is replaced) and is a row 'timeout'. Rows do not depend
+    on ``workers``."""
     ctx = mp.get_context("spawn")
     queue: deque[_Task] = deque(_Task(c) for c in islice(chunks, 1))
     crashed_once: set[int] = set()
@@ -223,6 +189,11 @@ def run_local(job: Job, chunks: Iterator[Chunk], workers: int, done: Done) -> No
         if task is not None:
             queue.appendleft(task)
 
+    def keep(kept: list[Kept], told: Told) -> None:
+        if not slots:  # every chunk was done already (a resume)
+            slots.extend(_start(ctx, job) for _ in range(min(workers, len(kept))))
+        _keep(slots, deque(kept), told)
+
     try:
         while True:
             for slot in slots:
@@ -232,7 +203,7 @@ def run_local(job: Job, chunks: Iterator[Chunk], workers: int, done: Done) -> No
                     if not queue:  # one chunk waits ready: an empty queue means no more
                         queue.extend(_Task(c) for c in islice(chunks, 1))
             if not queue and all(s.task is None for s in slots):
-                return
+                break
             wait([s.conn for s in slots] + [s.process.sentinel for s in slots], POLL_S)
             for i, slot in enumerate(slots):
                 _receive(slot, finish)
@@ -254,25 +225,56 @@ def run_local(job: Job, chunks: Iterator[Chunk], workers: int, done: Done) -> No
                     if left is None:
                         finish(slot)
                     replace(i, left)
+        if after is not None:
+            after(keep)
     finally:
         for slot in slots:
             _stop(slot)
 
 
-def _receive(slot: _Slot, finish: Callable[[_Slot], None]) -> None:
+def _keep(slots: list[_Slot], todo: deque[Kept], told: Told) -> None:
+    """Fly the kept cases ``todo`` on the ready ``slots``, telling ``told`` of each written;
+    a worker that dies in one stops the campaign (its table is whole: ``--resume`` flies the
+    kept cases again)."""
+    while todo or any(s.kept is not None for s in slots):
+        for slot in slots:
+            if slot.ready and slot.kept is None and todo:
+                slot.kept = todo.popleft()
+                slot.conn.send(slot.kept)
+        wait([s.conn for s in slots] + [s.process.sentinel for s in slots], POLL_S)
+        for slot in slots:
+            _receive(slot, lambda slot: None, told)
+            if not slot.process.is_alive():
+                what = f"case {slot.kept[0]} with its time series" if slot.kept else "its start"
+                raise CampaignError(
+                    f"a worker process died flying {what} (exit code {slot.process.exitcode})"
+                )
+
+
+def _receive(slot: _Slot, finish: Callable[[_Slot], None], told: Told | None = None) -> None:
+    """Take what ``slot``'s worker has sent: its readiness, rows (``finish`` once its chunk
+    is complete) or a kept case written (``told``); raises what writing a kept case raised."""
+    error = None
     try:
-        while slot.conn.poll():
+        while slot.conn.poll() and error is None:
             message = slot.conn.recv()
             if message == "ready":
                 slot.ready = True
-                continue
-            assert slot.task is not None  # a worker reports only on a task
-            slot.task.rows.append(message)
-            slot.since = time.monotonic()
-            if slot.task.complete:
-                finish(slot)
+            elif isinstance(message, tuple):  # a kept case written, or why not
+                _, case, error = message
+                slot.kept = None
+                if error is None and told is not None:
+                    told(case)
+            else:
+                assert slot.task is not None  # a worker reports only on a task
+                slot.task.rows.append(message)
+                slot.since = time.monotonic()
+                if slot.task.complete:
+                    finish(slot)
     except (EOFError, OSError):  # the worker died; the caller sees it
         pass
+    if error is not None:
+        raise error
 
 
 def _died(slot: _Slot, job: Job, crashed_once: set[int], finish: Callable[[_Slot], None]) -> None:

@@ -20,16 +20,16 @@ import pyarrow as pa
 from rlv_takeoff.config import ConfigError
 from rlv_takeoff.core._jit import core_digest
 from rlv_takeoff.files.results import write_results
-from rlv_takeoff.simulation.flight import Result, simulate
+from rlv_takeoff.simulation.flight import Result
 from rlv_takeoff.studies.campaign import CASES, store
+from rlv_takeoff.studies.campaign.cases import NOT_SIMULATED, Job, series
 from rlv_takeoff.studies.campaign.effect import check_effect
 from rlv_takeoff.studies.campaign.execute import (
-    NOT_SIMULATED,
     CampaignError,
     Chunk,
-    Job,
-    base_of,
-    case_scenario,
+    KeepSeries,
+    Kept,
+    Told,
     dask_client,
     default_workers,
     limit_blas,
@@ -105,19 +105,20 @@ def run_campaign(
     resume: bool = False,
     chunk_size: int | None = None,
     progress: Progress | None = None,
-    report: Callable[[Path], object] | None = None,
+    report: Callable[[Path, Progress], object] | None = None,
 ) -> pd.DataFrame:
     """Run a campaign (a built-in spec name, a TOML file or a spec) into the campaign folder
     ``out`` (a temporary one if None) and return its table, one row per case. ``workers``:
     processes of this machine (default: every core), or of the local dask cluster when
     ``scheduler`` is "local"; ``scheduler``: a dask.distributed address. With ``resume`` the
     finished chunks of ``out`` are kept and the rest is run (a campaign whose draws do not
-    depend on its size may grow by more runs). ``report`` writes the folder's report at the
-    end (the views give it: ``views.campaign.run_campaign``, the public one; none here).
-    ``progress`` hears of the cases (``Tick("cases", done, total, failed)``), then of the
-    steps after them ("kept cases", "report"). Everything is checked before anything
-    is written, and a start that fails leaves nothing. Raises ``ConfigError`` or
-    ``OutputPathError`` for a user mistake, ``CampaignError`` if chunks were lost."""
+    depend on its size may grow by more runs). ``report(out, progress)`` writes the folder's
+    report at the end (the views give it: ``views.campaign.run_campaign``, the public one;
+    none here). ``progress`` hears of the cases (``Tick("cases", done, total, failed)``),
+    then of the steps after them ("kept cases", and the report's parts if it tells them).
+    Everything is checked before anything is written, and a start that fails leaves nothing.
+    Raises ``ConfigError`` or ``OutputPathError`` for a user mistake, ``CampaignError`` if
+    chunks were lost."""
     campaign = _campaign(spec)
     check_effect(campaign.base, spread(campaign.spec), campaign.origin)
     with ExitStack() as stack:
@@ -132,8 +133,14 @@ def run_campaign(
             client = cluster.enter_context(dask_client(scheduler, workers)) if scheduler else None
             empty = out.is_dir()  # an empty folder given stays one if the start fails
             made = store.prepare(out, document, resume=resume, grows=campaign.grows)
+            tell = progress or quiet
+            kept = []  # whether the kept cases were flown by the warm workers
+
+            def after(keep: KeepSeries) -> None:
+                kept.append(keep_series(campaign, out, tell, keep))
+
             try:
-                lost = _fly(campaign, out, workers, client, chunk_size, progress)
+                lost = _fly(campaign, out, workers, client, chunk_size, progress, after)
             except BaseException:
                 if made:
                     store.discard(out, keep_folder=empty)
@@ -143,12 +150,10 @@ def run_campaign(
                 f"{lost} chunk(s) lost to dask workers that died; run again with "
                 "--resume to finish them"
             )
-        tell = progress or quiet
-        keep_series(campaign, out, tell)
+        if not kept:  # the dask path: in a fresh process here
+            keep_series(campaign, out, tell)
         if report is not None:
-            tell(Tick("report", 0, 1))
-            report(out)
-            tell(Tick("report", 1, 1))
+            report(out, tell)
         return store.read_table(out)
 
 
@@ -159,9 +164,11 @@ def _fly(
     client: Any,
     chunk_size: int | None,
     progress: Progress | None,
+    after: Callable[[KeepSeries], None],
 ) -> int:
-    """Fly the cases no shard of ``out`` holds, on this machine's ``workers`` or the dask
-    ``client``'s cluster; the number of chunks lost to dask workers that died."""
+    """Fly the cases no shard of ``out`` holds, on this machine's ``workers`` (then ``after``
+    on them: ``execute.run_local``) or the dask ``client``'s cluster; the number of chunks
+    lost to dask workers that died."""
     todo = unfinished(campaign.n_cases, store.finished(out))
     size = chunk_size or max(1, min(MAX_CHUNK, -(-campaign.n_cases // (4 * workers))))
     table_schema = store.schema(input_types(campaign))
@@ -176,7 +183,7 @@ def _fly(
     job = job_of(campaign)
     if client is not None:
         return run_dask(job, work, client, done)
-    run_local(job, work, workers, done)
+    run_local(job, work, workers, done, after)
     return 0
 
 
@@ -215,9 +222,13 @@ def _campaign(spec: Campaign | CampaignSpec | str | Path) -> Campaign:
 def fly_case(out: str, case: int) -> Result:
     """Case ``case`` of the campaign in ``out``, flown here with its whole time series."""
     campaign = stored_campaign(out)
-    inputs = {k: v.tolist()[0] for k, v in case_inputs(campaign, np.array([case])).items()}
-    job = job_of(campaign)
-    return simulate(case_scenario(base_of(job), job.name, case, inputs))
+    return series(job_of(campaign), case, _inputs(campaign, [case])[0])
+
+
+def _inputs(campaign: Campaign, cases: list[int]) -> list[dict[str, Any]]:
+    """The inputs of ``cases``, plain Python values (as a chunk carries them)."""
+    values = {k: v.tolist() for k, v in case_inputs(campaign, np.array(cases)).items()}
+    return [{k: v[j] for k, v in values.items()} for j in range(len(cases))]
 
 
 def rerun_cases(out: Path | str, cases: list[int]) -> Iterator[tuple[int, Result]]:
@@ -252,14 +263,18 @@ def kept_cases(campaign: Campaign, table: pd.DataFrame) -> list[int]:
     return sorted(int(c) for c in chosen)
 
 
-def keep_series(campaign: Campaign, out: Path, progress: Progress = quiet) -> list[Path]:
-    """Fly the kept cases again into OUT/cases/case-N/ (results folders, Parquet only),
-    telling ``progress`` of each; a case already there is left as it is, and one that is kept no
-    more (the campaign grew) is removed, so that the folder is that of a fresh campaign."""
-    keep = campaign.spec.keep
-    if not (keep.failures or keep.first or keep.worst):
+def keep_series(
+    campaign: Campaign, out: Path, progress: Progress = quiet, keep: KeepSeries | None = None
+) -> list[Path]:
+    """Fly the kept cases again into OUT/cases/case-N/ (results folders, Parquet only) by
+    ``keep`` (the campaign's warm workers, ``execute.run_local``; by default a fresh process,
+    ``rerun_cases``), telling ``progress`` of each; a case already there is left as it is,
+    and one that is kept no more (the campaign grew) is removed, so that the folder is that
+    of a fresh campaign."""
+    spec = campaign.spec.keep
+    if not (spec.failures or spec.first or spec.worst):
         return []
-    columns = ["case", "success", "status", keep.by]
+    columns = ["case", "success", "status", spec.by]
     table = pd.read_parquet(out / store.RUNS, columns=columns).sort_values("case")
     cases = kept_cases(campaign, table)
     folders = {store.case_folder(out, case) for case in cases}
@@ -268,7 +283,25 @@ def keep_series(campaign: Campaign, out: Path, progress: Progress = quiet) -> li
             shutil.rmtree(stale)
     missing = [case for case in cases if not store.case_folder(out, case).exists()]
     progress(Tick("kept cases", 0, len(missing)))
-    for n, (case, result) in enumerate(rerun_cases(out, missing) if missing else (), 1):
-        write_results(result, store.case_folder(out, case), csv=False)
-        progress(Tick("kept cases", n, len(missing)))
+    if missing:
+        written = iter(range(1, len(missing) + 1))
+
+        def told(case: int) -> None:
+            progress(Tick("kept cases", next(written), len(missing)))
+
+        folders_of = [str(store.case_folder(out, case)) for case in missing]
+        todo = list(zip(missing, _inputs(campaign, missing), folders_of, strict=True))
+        (keep or _fresh(out))(todo, told)
     return [store.case_folder(out, case) for case in cases]
+
+
+def _fresh(out: Path) -> KeepSeries:
+    """Kept cases flown in a fresh process here (``rerun_cases``), written here."""
+
+    def keep(todo: list[Kept], told: Told) -> None:
+        flown = rerun_cases(out, [case for case, _, _ in todo])
+        for (case, _, folder), (_, result) in zip(todo, flown, strict=True):
+            write_results(result, folder, csv=False)
+            told(case)
+
+    return keep

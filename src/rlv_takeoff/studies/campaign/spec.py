@@ -32,7 +32,7 @@ from rlv_takeoff.config.errors import describe
 from rlv_takeoff.config.keys import nest
 from rlv_takeoff.config.load import builtin_or_file
 from rlv_takeoff.studies.campaign.builtin import SPECS_PACKAGE
-from rlv_takeoff.studies.campaign.execute import job_scenario
+from rlv_takeoff.studies.campaign.cases import job_scenario
 from rlv_takeoff.studies.campaign.store import (
     METRIC_COLUMNS,
     SPEC_FILE,

@@ -17,7 +17,7 @@ def _reproduce(out: Path, plan: Plan, progress: Progress) -> None:
     runs = 0 if plan.reduced else plan.campaign_runs
     if runs > 0:
         spec = load_spec(DISPERSION).spec.model_copy(update={"runs": runs})
-        run_campaign(resolve(spec), out / DISPERSION, report=lambda f: plan.views(STUDY.name, f))
+        run_campaign(resolve(spec), out / DISPERSION, report=lambda f, _: plan.views(STUDY.name, f))
     progress(Tick(f"ran {runs} dispersed takeoffs", 1, 1))
 
 
