@@ -1,7 +1,8 @@
 """A campaign's cases flown from one packed base: the arrays ``pack.Overrides`` writes are
 ``pack``'s of the case's own scenario, bit for bit, for every key it takes (and it refuses the
 values the scenario refuses); a case flown so gives the row ``simulate`` gives it, time series
-or not; a key that changes the design flies each case as a scenario of its own."""
+or not; a key that changes the design flies each case as a scenario of its own; the kept cases
+fly on the campaign's warm workers and the report tells its parts."""
 
 from __future__ import annotations
 
@@ -12,6 +13,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import rlv_takeoff.studies.campaign.runner as runner_module
+from rlv_takeoff import load_results, run_campaign
 from rlv_takeoff.config import ConfigError, load_scenario, override, validate_scenario
 from rlv_takeoff.config.keys import nest, value_at
 from rlv_takeoff.core._jit import core_digest
@@ -158,3 +161,30 @@ def test_the_docs_list_the_array_keys():
     bullet = text[text.index("- **A case.**") : text.index("- **Chunks.**")]
     listed = bullet[bullet.index("ARRAY_KEYS`:") : bullet.index(") flies the packed base")]
     assert re.findall(r"`([\w.]+)`", listed) == list(ARRAY_KEYS)
+
+
+def test_the_kept_cases_fly_on_the_warm_workers_and_the_report_tells_its_parts(
+    tmp_path, monkeypatch
+):
+    spec = tmp_path / "tiny.toml"
+    spec.write_text(
+        'name = "tiny"\nbase = "nominal"\nruns = 3\n[scenario.run]\nt_end_s = 0.05\n'
+        '[dispersions]\n"uncertainty.lift" = { dist = "normal", mean = 1.0, std = 0.05 }\n'
+        '[keep]\nworst = 2\nby = "max_pitch_deg"\n'
+    )
+
+    def no_fresh_process(*args, **kwargs):
+        raise AssertionError("kept cases flown in a fresh process")
+
+    monkeypatch.setattr(runner_module, "rerun_cases", no_fresh_process)
+    ticks = []
+    table = run_campaign(spec, tmp_path / "out", workers=1, progress=ticks.append)
+    kept = sorted(p.name for p in (tmp_path / "out" / "cases").iterdir())
+    assert len(kept) == 2 and len(table) == 3
+    for name in kept:  # each folder's metrics are its row's
+        metrics = load_results(tmp_path / "out" / "cases" / name).metrics
+        assert metrics["max_pitch_deg"] == table.loc[int(name[5:]), "max_pitch_deg"]
+    steps = [(t.what, t.done, t.total) for t in ticks if t.what != "cases"]
+    parts = steps[-1][2]
+    assert steps[:3] == [("kept cases", 0, 2), ("kept cases", 1, 2), ("kept cases", 2, 2)]
+    assert steps[3:] == [("report", done, parts) for done in range(parts + 1)] and parts >= 4

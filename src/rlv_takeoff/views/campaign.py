@@ -220,6 +220,7 @@ def _distributions(table: pd.DataFrame) -> Figure:
     fig = Figure(figsize=(3.2 * len(measured), 5.2))
     fig.subplots_adjust(left=0.04, right=0.99, bottom=0.09, top=0.9, wspace=0.2, hspace=0.1)
     axes = fig.subplots(2, len(measured), squeeze=False)
+    first = True  # the first metric measured: the legend, the CDF's scale
     for j, (metric, label) in enumerate(measured):
         x = table[metric].to_numpy(float)
         ok = np.isfinite(x)
@@ -244,10 +245,12 @@ def _distributions(table: pd.DataFrame) -> Figure:
                 axes[1, j].axvline(bound, color="k", ls="--", lw=0.8)
         axes[1, j].set(xlim=(bins[0], bins[-1]), xlabel=label, ylim=(0.0, 1.02))
         axes[1, j].locator_params(axis="x", nbins=4)
-        if j:
+        if first:
+            axes[0, j].legend(fontsize=6, loc="upper left")
+            axes[1, j].set_ylabel("CDF")
+        else:
             axes[1, j].set_yticks([])
-    axes[1, 0].set_ylabel("CDF")
-    axes[0, 0].legend(fontsize=6, loc="upper left")
+        first = False
     fig.suptitle(
         "Distributions (top, failures in red) and empirical CDFs with the 95/95 bounds (dashed)",
         fontsize=9,

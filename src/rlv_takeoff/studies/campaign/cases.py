@@ -26,9 +26,9 @@ from rlv_takeoff.config import ConfigError, Scenario, load_vehicle, override
 from rlv_takeoff.config import validate_scenario as validated
 from rlv_takeoff.config.keys import nest
 from rlv_takeoff.core.entry import run_packed
-from rlv_takeoff.design.flown_laws import NO_USER_LAWS, flown_laws
+from rlv_takeoff.design.flown_laws import NO_USER_LAWS
 from rlv_takeoff.design.nominal import DesignError
-from rlv_takeoff.design.pack import ARRAY_KEYS, Overrides
+from rlv_takeoff.design.pack import ARRAY_KEYS, Overrides, sets_user_laws
 from rlv_takeoff.simulation.flight import Result, prepare, result_of, simulate
 
 # row statuses of cases that did not give a simulation result
@@ -143,7 +143,7 @@ class PackedBase:
         self._overrides: dict[tuple[str, ...], Overrides | None] = {}
         try:
             self.scenario, self.vehicle = validated(metrics_base(job))
-            if flown_laws(self.scenario) is NO_USER_LAWS:
+            if not sets_user_laws(self.scenario):
                 self.prepared = prepare(self.scenario, self.vehicle, NO_USER_LAWS)
         except (ConfigError, DesignError):  # each case's own scenario says why
             pass
