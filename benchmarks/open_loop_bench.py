@@ -33,7 +33,7 @@ from rlv_takeoff.core import layout as lay
 from rlv_takeoff.core.entry import (
     EVENTS_MAX,
     NO_COMMANDS,
-    NO_LAWS,
+    flown,
     kernels,
     log_rows,
     run_packed,
@@ -140,13 +140,13 @@ def _loop_ticks(ticks: int) -> float:
     scenario, vehicle = load_scenario("nominal")
     packed = prepare(scenario, vehicle)[0]
     start, _ = kernels()
-    step = stepper()
+    step = stepper(packed.p)
     n_m, n_k = state_size(packed.p)
     m, k = np.empty(n_m), np.empty(n_k, np.int64)
     log = np.empty((log_rows(packed.p, EVENTS_MAX), lay.N_L))
     events = np.empty((EVENTS_MAX, lay.N_EV_COL))
     p, tab = packed.p, packed.tab
-    start(packed.x0, packed.d0, p, tab, m, k, log, events, *NO_LAWS, NO_COMMANDS)
+    start(packed.x0, packed.d0, p, tab, m, k, log, events, *flown(p), NO_COMMANDS)
     t0 = time.perf_counter()
     n = 0
     while n < ticks and step(m, k, p, tab, log, events, NO_COMMANDS, n + 1) == 0:

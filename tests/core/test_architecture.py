@@ -9,7 +9,7 @@ import numpy as np
 
 from rlv_takeoff.config import load_scenario
 from rlv_takeoff.core import layout as lay
-from rlv_takeoff.core.entry import NO_COMMANDS, NO_LAWS, kernels, state_size
+from rlv_takeoff.core.entry import NO_COMMANDS, flown, kernels, state_size
 from rlv_takeoff.design.nominal import design_nominal
 from rlv_takeoff.design.pack import pack
 
@@ -42,9 +42,9 @@ def test_the_recorder_writes_every_log_column():
     m, k = np.empty(n_m), np.empty(n_k, np.int64)
     log = np.full((200, lay.N_L), np.nan)
     events = np.full((8, lay.N_EV_COL), np.nan)
-    args = (packed.p, packed.tab, m, k, log, events, *NO_LAWS, NO_COMMANDS)
+    args = (packed.p, packed.tab, m, k, log, events, *flown(packed.p), NO_COMMANDS)
     start(packed.x0, packed.d0, *args)
-    advance(m, k, packed.p, packed.tab, log, events, *NO_LAWS, NO_COMMANDS, 10**6)
+    advance(m, k, packed.p, packed.tab, log, events, *flown(packed.p), NO_COMMANDS, 10**6)
     n_log = k[lay.Run.n_log]
     unwritten = [c.name for c in lay.Log if np.isnan(log[:n_log, c]).any()]
     assert n_log > 50 and not unwritten, unwritten

@@ -8,7 +8,7 @@ from rlv_takeoff.config import load_scenario, override
 from rlv_takeoff.core import layout as lay
 from rlv_takeoff.core.entry import (
     NO_COMMANDS,
-    NO_LAWS,
+    flown,
     kernels,
     log_rows,
     run_packed,
@@ -50,8 +50,8 @@ def _fly_in_pieces(packed, commands, stops):
     m, k = np.empty(n_m), np.empty(n_k, np.int64)
     log = np.empty((log_rows(packed.p, 64), lay.N_L))
     events = np.empty((64, lay.N_EV_COL))
-    start(packed.x0, packed.d0, packed.p, packed.tab, m, k, log, events, *NO_LAWS, commands)
-    step = stepper()
+    start(packed.x0, packed.d0, packed.p, packed.tab, m, k, log, events, *flown(packed.p), commands)
+    step = stepper(packed.p)
     for stop in stops:
         status = step(m, k, packed.p, packed.tab, log, events, commands, stop)
     return log[: k[lay.Run.n_log]], events[: k[lay.Run.n_ev]], status

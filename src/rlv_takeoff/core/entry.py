@@ -7,7 +7,9 @@ from __future__ import annotations
 
 import contextlib
 import functools
+import os
 import shutil
+import subprocess
 import sys
 import warnings
 from collections.abc import Iterator
@@ -21,12 +23,16 @@ from numba.core.errors import NumbaExperimentalFeatureWarning
 
 from rlv_takeoff.core import layout as lay
 from rlv_takeoff.core._jit import CACHE_DIR, CACHE_FALLBACK
+from rlv_takeoff.core.gnc.control import CONTROLLER, controller
+from rlv_takeoff.core.gnc.laws import LATERAL, LATERAL_LAWS, PITCH, PITCH_LAWS, no_lateral, no_pitch
 from rlv_takeoff.core.gnc.user import LAW, no_law
 from rlv_takeoff.core.layout.user import N_RUN, Run, Seg
 from rlv_takeoff.core.sim.loop import advance, advance_many, segments, start
 
-# how long the first compilation takes: 94 s by `make bench` on the project's 2-core machine
+# how long the first compilation takes (`make bench`, the project's 2-core machine): the loop,
+# and a law a run flies for the first time
 COMPILE_TIME = "about 1.5 min on 2 cores"
+LAW_COMPILE_TIME = "a few seconds"
 EVENTS_FIRST = 64  # room for the events of a run; doubled while a run fills it, up to
 EVENTS_MAX = 4096  # a run with more events than this chatters: it ends ``log_full``
 
@@ -45,11 +51,12 @@ class Packed(Protocol):
     def tab(self) -> np.ndarray: ...
 
 
-def _cached_loop() -> bool:
-    """Whether this checkout's cache folder holds the compiled loop for this Python (numba
+def _cached(kernel: numba.core.dispatcher.Dispatcher) -> bool:
+    """Whether this checkout's cache folder holds ``kernel`` compiled for this Python (numba
     names its index file after the module and the function)."""
     tag = f"py{sys.version_info.major}{sys.version_info.minor}.nbi"
-    return any(Path(CACHE_DIR).rglob(f"loop.advance-*.{tag}"))
+    module = kernel.py_func.__module__.rpartition(".")[2]
+    return any(Path(CACHE_DIR).rglob(f"{module}.{kernel.py_func.__qualname__}-*.{tag}"))
 
 
 def remove_caches() -> list[Path]:
@@ -83,7 +90,7 @@ def announce_compilation() -> None:
     kept, and why not where ``NUMBA_CACHE_DIR`` says if it could not be."""
     if numba.config.DISABLE_JIT:
         return
-    if not _cached_loop():
+    if not _cached(advance):
         why = f"; {CACHE_FALLBACK}" if CACHE_FALLBACK else ""
         print(
             f"compiling the numerical core, once, {COMPILE_TIME} (cache: {CACHE_DIR}{why})",
@@ -96,11 +103,15 @@ _F, _I = types.float64, types.int64
 _V, _VI, _M, _MI, _B = _F[::1], _I[::1], _F[:, ::1], _I[:, ::1], _F[:, :, ::1]
 # the one signature each entry is compiled for: any user law of ``LAW``'s signature is then an
 # argument, not a new specialisation of the loop
+with warnings.catch_warnings():  # numba calls first-class function types "experimental"
+    warnings.simplefilter("ignore", NumbaExperimentalFeatureWarning)
+    _P, _L = types.FunctionType(PITCH), types.FunctionType(LATERAL)
+    _C = types.FunctionType(CONTROLLER)
 _SIGNATURES = (
-    (start, _I(_V, _VI, _V, _V, _V, _VI, _M, _M, LAW, LAW, _V)),
-    (advance, _I(_V, _VI, _V, _V, _M, _M, LAW, LAW, _V, _I)),
+    (start, _I(_V, _VI, _V, _V, _V, _VI, _M, _M, LAW, LAW, _P, _L, _C, _V)),
+    (advance, _I(_V, _VI, _V, _V, _M, _M, LAW, LAW, _P, _L, _C, _V, _I)),
 )
-_BATCH_SIGNATURE = _VI(_M, _MI, _M, _M, _B, _B, LAW, LAW, _M, _I)
+_BATCH_SIGNATURE = _VI(_M, _MI, _M, _M, _B, _B, LAW, LAW, _P, _L, _C, _M, _I)
 NO_COMMANDS = np.full(lay.N_U, np.nan)  # every command the laws' own
 NO_LAWS = (no_law, no_law)
 
@@ -110,17 +121,57 @@ def _compiled(kernel: numba.core.dispatcher.Dispatcher, signature: types.Type) -
     a user law is then converted to the signature's function type, never compiled in."""
     if numba.config.DISABLE_JIT or kernel.signatures:
         return
-    announce_compilation()
     with warnings.catch_warnings():  # the first-class function type is "experimental"
         warnings.simplefilter("ignore", NumbaExperimentalFeatureWarning)
         kernel.compile(signature.args)
     kernel.disable_compile()
 
 
+def compile_controller() -> None:
+    """``gnc.control.controller`` compiled (or loaded from the cache) for its signature: an
+    argument of the loop, not a part of it, so another process may compile it meanwhile."""
+    _compiled(controller, CONTROLLER)
+
+
+def _compiling_beside() -> subprocess.Popen[bytes] | None:
+    """A process that compiles the controller into the cache while this one compiles the loop
+    (the two are independent, and a first compilation is most of a first run), if there is
+    more than one core and the cache lacks it; None otherwise."""
+    if numba.config.DISABLE_JIT or controller.signatures or _cached(controller):
+        return None
+    if (os.cpu_count() or 1) < 2:
+        return None
+    package = str(Path(__file__).resolve().parents[2])  # the rlv_takeoff this process runs
+    path = os.pathsep.join(p for p in (package, os.environ.get("PYTHONPATH")) if p)
+    code = "from rlv_takeoff.core.entry import compile_controller; compile_controller()"
+    try:
+        return subprocess.Popen(
+            [sys.executable, "-c", code],
+            env=dict(os.environ, PYTHONPATH=path),
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+    except OSError:  # no process to spare: this one compiles both
+        return None
+
+
 def kernels() -> tuple[numba.core.dispatcher.Dispatcher, numba.core.dispatcher.Dispatcher]:
-    """(``loop.start``, ``loop.advance``), compiled for the user-law signature."""
-    for kernel, signature in _SIGNATURES:
-        _compiled(kernel, signature)
+    """(``loop.start``, ``loop.advance``), compiled for the signature of their function
+    arguments; the controller too (``compile_controller``), in another process at the same
+    time when both must be compiled."""
+    announce_compilation()
+    beside = None if all(k.signatures for k, _ in _SIGNATURES) else _compiling_beside()
+    try:
+        for kernel, signature in _SIGNATURES:
+            _compiled(kernel, signature)
+        if beside is not None:
+            beside.wait()
+    finally:
+        if beside is not None and beside.poll() is None:  # interrupted: it stops too
+            beside.kill()
+            beside.wait()
+    compile_controller()  # from the cache the other process filled, or here if it failed
     return start, advance
 
 
@@ -132,30 +183,62 @@ def batch_kernel() -> numba.core.dispatcher.Dispatcher:
     return advance_many
 
 
+def builtin_laws(p: np.ndarray) -> tuple[Any, Any]:
+    """The built-in (pitch, lateral) law of the codes of ``p`` (``gnc.laws``: ``no_pitch``,
+    ``no_lateral`` where none flies, as in the ideal-attitude and open-loop modes), each
+    compiled on its first use: a run compiles the laws it flies."""
+    pitch, lateral = no_pitch, no_lateral
+    mode, attitude_given = int(p[lay.Par.mode]), p[lay.Par.ideal_attitude] != 0.0
+    if mode != lay.Mode.OPEN_LOOP and not attitude_given:  # as ``gnc.control.controller``
+        pitch = PITCH_LAWS.get(int(p[lay.Par.pitch_ctrl]), no_pitch)
+        if mode == lay.Mode.CLOSED_LOOP:
+            lateral = LATERAL_LAWS.get(int(p[lay.Par.lat_ctrl]), no_lateral)
+    for law, signature in ((pitch, PITCH), (lateral, LATERAL)):
+        if not numba.config.DISABLE_JIT and not law.signatures and not _cached(law):
+            message = f"compiling {law.__name__}, once, {LAW_COMPILE_TIME}"
+            print(message, file=sys.stderr, flush=True)
+        _compiled(law, signature)
+    return pitch, lateral
+
+
+def flown(p: np.ndarray, laws: tuple[object, object] = NO_LAWS) -> tuple[Any, ...]:
+    """The functions a run of ``p`` passes to ``start`` and ``advance``: the user ``laws``
+    (pitch, lateral), the built-in laws of its codes (``builtin_laws``) and the controller."""
+    compile_controller()
+    return (*laws, *builtin_laws(p), controller)
+
+
 @functools.lru_cache(maxsize=32)
-def _bound(kernel: Any, pitch: Any, lateral: Any) -> Any:
-    """``kernel`` (``advance`` or ``advance_many``) with the laws bound in, compiled on its
-    first call: a function passed at each call costs numba ~30-80 us to type, where the
-    arrays alone cost ~1 us (``stepper``)."""
+def _bound(kernel: Any, *laws: Any) -> Any:
+    """``kernel`` (``advance`` or ``advance_many``) with the functions of ``flown`` bound in,
+    compiled on its first call: a function passed at each call costs numba ~30-80 us to type,
+    where the arrays alone cost ~1 us (``stepper``)."""
+    pitch, lateral, builtin_pitch, builtin_lateral, control = laws
 
     @numba.njit(nogil=True)
     def bound(m, k, p, tab, log, events, commands, stop):
-        return kernel(m, k, p, tab, log, events, pitch, lateral, commands, stop)
+        # fmt: off
+        return kernel(
+            m, k, p, tab, log, events, pitch, lateral, builtin_pitch, builtin_lateral, control,
+            commands, stop,
+        )
+        # fmt: on
 
     return bound
 
 
-def stepper(laws: tuple[object, object] = NO_LAWS) -> Any:
-    """``loop.advance`` with the user ``laws`` bound in, for a run flown a tick a call:
-    (m, k, p, tab, log, events, commands, i_stop) -> status. Its first call compiles the
-    binding (about 3 s; once per process and pair of laws)."""
-    return _bound(kernels()[1], *laws)
+def stepper(p: np.ndarray, laws: tuple[object, object] = NO_LAWS) -> Any:
+    """``loop.advance`` with the user ``laws`` and the built-in laws of ``p`` bound in, for a
+    run flown a tick a call: (m, k, p, tab, log, events, commands, i_stop) -> status. Its
+    first call compiles the binding (about 3 s; once per process and set of laws)."""
+    return _bound(kernels()[1], *flown(p, laws))
 
 
-def batch_stepper(laws: tuple[object, object] = NO_LAWS) -> Any:
-    """``loop.advance_many`` with the user ``laws`` bound in (``stepper``): (m, k, p, tab,
+def batch_stepper(p: np.ndarray, laws: tuple[object, object] = NO_LAWS) -> Any:
+    """``loop.advance_many`` with the user ``laws`` and the built-in laws of ``p`` (one run's
+    parameters: the runs of a batch fly the same laws) bound in (``stepper``): (m, k, p, tab,
     log, events, commands, n_ticks) -> statuses."""
-    return _bound(batch_kernel(), *laws)
+    return _bound(batch_kernel(), *flown(p, laws))
 
 
 def state_size(p: np.ndarray) -> tuple[int, int]:
@@ -194,6 +277,7 @@ def run_packed(
     run: it is deterministic). A user law's exception raises ``UserLawError``."""
     run_start, run_advance = kernels()
     p, tab = packed.p, packed.tab
+    functions = flown(p, laws)
     n_steps = int(p[lay.Par.t_end] / p[lay.Par.dt] + 0.5)
     o = segments(p)
     stats = slice(o[Seg.stats], o[Seg.stats + 1])
@@ -203,9 +287,11 @@ def run_packed(
         log = np.empty((log_rows(p, room), lay.N_L + user_columns))
         events = np.empty((room, lay.N_EV_COL))
         try:
-            status = run_start(packed.x0, packed.d0, p, tab, m, k, log, events, *laws, NO_COMMANDS)
+            status = run_start(
+                packed.x0, packed.d0, p, tab, m, k, log, events, *functions, NO_COMMANDS
+            )
             if status == lay.Status.RUNNING:
-                status = run_advance(m, k, p, tab, log, events, *laws, NO_COMMANDS, n_steps)
+                status = run_advance(m, k, p, tab, log, events, *functions, NO_COMMANDS, n_steps)
         except (KeyboardInterrupt, SystemError):
             raise
         except Exception as exc:  # a user law's: nothing else of the core raises

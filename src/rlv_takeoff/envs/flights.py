@@ -12,6 +12,7 @@ from rlv_takeoff.core import layout as lay
 from rlv_takeoff.core.entry import (
     NO_COMMANDS,
     batch_stepper,
+    flown,
     kernels,
     log_rows,
     state_size,
@@ -53,7 +54,8 @@ class Flights:
         self._seeds = np.full((n, 2), -1, np.int64)  # the seeds of each copy's tables
         self._columns = columns(segments(p))
         self._start = kernels()[0]
-        self._advance = batch_stepper(task.laws)
+        self._laws = flown(p, task.laws)
+        self._advance = batch_stepper(p, task.laws)
 
     def reset(self, i: int, values: Mapping[str, float]) -> None:
         """Copy ``i`` at the start of an episode with the dispersed ``values``
@@ -61,7 +63,7 @@ class Flights:
         p, tab = self.p[i], self.tab[i]
         x0, d0 = self.task.dispersal.write(values, p, tab, self._seeds[i])
         arrays = (self.m[i], self.k[i], self.log[i], self.events[i])
-        self.status[i] = self._start(x0, d0, p, tab, *arrays, *self.task.laws, NO_COMMANDS)
+        self.status[i] = self._start(x0, d0, p, tab, *arrays, *self._laws, NO_COMMANDS)
 
     def read(self) -> None:
         """Every copy's signals and observation now."""

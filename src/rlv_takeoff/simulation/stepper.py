@@ -23,6 +23,7 @@ from rlv_takeoff.core.entry import (
     NO_COMMANDS,
     UserLawError,
     announce_compilation,
+    flown,
     interruptible,
     kernels,
     log_rows,
@@ -185,11 +186,11 @@ class Simulator:
         digest = hashlib.sha256(self._base.model_dump_json().encode())
         digest.update(self._vehicle.model_dump_json().encode())
         self._identity = digest.hexdigest()  # the laws are named in the scenario
-        self._laws = self._flown.functions
-        self._start = kernels()[0]
-        self._advance = stepper(self._laws)
         self._raised: str | None = None
         self._load(None)
+        p, user_laws = self._packed.p, self._flown.functions
+        self._start, self._laws = kernels()[0], flown(p, user_laws)
+        self._advance = stepper(p, user_laws)
         self._allocate()
         self.reset()
 

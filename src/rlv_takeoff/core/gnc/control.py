@@ -3,15 +3,17 @@ the nominal-trajectory program (docs/model.md §6), or the paper's closed loop (
 guid_period, MPC/IMPC pitch control every control period) or its baseline laws in its place
 (LQR or PID pitch, PID or LQR lateral: ``feedback``).
 
-The one dispatch of the laws: every ``Pitch`` and ``Lateral`` member is wired here by name
-(``_pitch_law``, ``_lateral_law``, ``known_laws``); a code that is not ends the run at its
-first row with status ``unknown_law`` (``loop.start``) rather than fly another law."""
+The run's own built-in pitch and lateral laws come in as functions (``gnc.laws``, in
+``user[10]`` and ``user[11]``), the user's through their door (``gnc.user``)."""
 
 import math
+import warnings
+
+from numba import types
+from numba.core.errors import NumbaExperimentalFeatureWarning
 
 from rlv_takeoff.core._jit import njit
 from rlv_takeoff.core.gnc.allocation import allocate
-from rlv_takeoff.core.gnc.feedback import lateral_lqr, lateral_pid, pitch_lqr, pitch_pid
 from rlv_takeoff.core.gnc.guidance import (
     anchor_at_liftoff,
     lateral_pid_step,
@@ -23,17 +25,10 @@ from rlv_takeoff.core.gnc.guidance import (
     tlc_commands,
     tlc_step,
 )
-from rlv_takeoff.core.gnc.mpc import (
-    cmpc_elevator,
-    elevator_for,
-    lateral_mpc,
-    modelled_moments,
-    mpc_acceleration,
-    rate_limited,
-    update_K_F,
-)
+from rlv_takeoff.core.gnc.laws import LATERAL, PITCH
+from rlv_takeoff.core.gnc.mpc import elevator_for, modelled_moments, update_K_F
 from rlv_takeoff.core.gnc.openloop import open_loop_commands
-from rlv_takeoff.core.gnc.user import user_lateral, user_pitch
+from rlv_takeoff.core.gnc.user import LAW, user_lateral, user_pitch
 from rlv_takeoff.core.layout import (
     Aux,
     Cmd,
@@ -51,6 +46,22 @@ from rlv_takeoff.core.layout import (
 )
 from rlv_takeoff.core.plant.ideal import ROTATION_TOL, active, elevator
 from rlv_takeoff.core.plant.propulsion import engines
+
+_F, _V = types.float64, types.float64[::1]
+# the laws and their arrays as the loop hands them over (``sim.loop._parts``): the user's pitch
+# and lateral law, their signals, references, commands out, memories and generator, the
+# commands given in place of the laws' and whether any is, the run's built-in laws
+_BUILTIN = (types.FunctionType(PITCH), types.FunctionType(LATERAL))
+with warnings.catch_warnings():  # numba calls a tuple of function types "experimental"
+    warnings.simplefilter("ignore", NumbaExperimentalFeatureWarning)
+    USER = types.Tuple(
+        (LAW, LAW, _V, _V, _V, _V, _V, types.uint64[::1], _V, types.boolean, *_BUILTIN)
+    )
+# controller(t, tick, liftoff_now, x, aux, d, p, tab, c, tel, u, user): the loop calls it
+# through a function argument of this signature, so it is compiled once
+CONTROLLER = types.void(
+    _F, types.int64, types.boolean, _V, _V, types.int64[::1], _V, _V, _V, _V, _V, USER
+)
 
 
 @njit
@@ -72,66 +83,6 @@ def _known_thrust_moment(decision, throttle, t_fail, p):
     if decision == Decision.NONE:
         return 0.0
     return engines(p, throttle, t_fail, 1.0)[1]
-
-
-@njit
-def known_laws(p):
-    """Whether the pitch and lateral codes of ``p`` are laws ``_pitch_law`` and
-    ``_lateral_law`` fly: each member by name, as there."""
-    pitch, lateral = int(p[Par.pitch_ctrl]), int(p[Par.lat_ctrl])
-    pitch_known = (
-        pitch == Pitch.MPC
-        or pitch == Pitch.IMPC
-        or pitch == Pitch.CMPC
-        or pitch == Pitch.LQR
-        or pitch == Pitch.PID
-        or pitch == Pitch.USER
-    )
-    return pitch_known and (
-        lateral == Lateral.MPC
-        or lateral == Lateral.PID
-        or lateral == Lateral.LQR
-        or lateral == Lateral.USER
-    )
-
-
-@njit
-def _lateral_law(law, y_cmd, y, y_dot, x, aux, gamma_V_dot, airborne, tab, p, c):
-    """(yaw, roll) accelerations of the lateral law ``law`` (a ``Lateral`` code), every member
-    by name; y, y_dot: the yaw channel's angle and rate (``_lateral``)."""
-    if law == Lateral.MPC:
-        alpha = aux[Aux.alpha]
-        return lateral_mpc(y_cmd, y, y_dot, aux[Aux.gamma_V], gamma_V_dot, alpha, airborne, p)
-    if law == Lateral.PID:
-        return lateral_pid(y_cmd, y, y_dot, x, aux, gamma_V_dot, airborne, tab, p, c)
-    if law == Lateral.LQR:
-        return lateral_lqr(y_cmd, y, y_dot, x, aux, gamma_V_dot, airborne, tab, p, c)
-    return 0.0, 0.0  # not a law (or the user's, called by _lateral): known_laws ends such a run
-
-
-@njit
-def _pitch_law(law, alpha_cmd, x, aux, phase, M_F0, E, G, u, tab, p, c, tel, tau):
-    """Elevator command [rad] of the pitch law ``law`` (a ``Pitch`` code) at nominal program
-    time ``tau`` (no preview of the late rise), every member by name: the MPC family (28)-(31)
-    and the constrained MPC on the controllers' model (M_F0, E, G), the baseline laws on their
-    gain tables."""
-    airborne = phase == Phase.AIRBORNE
-    if law == Pitch.LQR:
-        return pitch_lqr(alpha_cmd, x, aux, airborne, tab, p, c, tau)
-    if law == Pitch.PID:
-        return pitch_pid(alpha_cmd, x, aux, airborne, tab, p, c, tau)
-    if law != Pitch.MPC and law != Pitch.IMPC and law != Pitch.CMPC:
-        return 0.0  # not a law (or the user's, called by controller): known_laws ends such a run
-    acc = mpc_acceleration(
-        alpha_cmd, aux[Aux.alpha], x[State.omega_z], aux[Aux.theta_dot], tab, p, tau
-    )
-    free = phase != Phase.THREE_WHEEL  # on three wheels the demand must grow: the nose
-    K = 1.0 if law == Pitch.MPC else c[Ctl.K_F]  # IMPC and CMPC: the K_F estimate (30)-(31)
-    if law == Pitch.CMPC:
-        return cmpc_elevator(acc, alpha_cmd, x, aux, M_F0, K * E + G, u, free, tab, p, c, tel, tau)
-    if free:
-        acc = rate_limited(acc, x[State.omega_z], p)
-    return elevator_for(acc, K, M_F0, E, G, p)
 
 
 @njit
@@ -175,9 +126,7 @@ def _lateral(t, guidance_now, x, aux, d, p, tab, c, tel, u, airborne, user):
             return
         acc_yaw, acc_roll = a, b
     else:
-        acc_yaw, acc_roll = _lateral_law(
-            law, y_cmd, y, y_dot, x, aux, gamma_V_dot, airborne, tab, p, c
-        )
+        acc_yaw, acc_roll = user[11](y_cmd, y, y_dot, x, aux, gamma_V_dot, airborne, tab, p, c)
     (
         u[Cmd.delta_nw_cmd],
         u[Cmd.delta_r_cmd],
@@ -284,5 +233,5 @@ def controller(t, tick, liftoff_now, x, aux, d, p, tab, c, tel, u, user):
             refs = _pitch_references(alpha_cmd, u[Cmd.throttle_cmd], tau, tab, p)
             de = user_pitch(t, x, aux, phase, refs, (M_F0, E, G), tab, p, c, tel, user)
         else:
-            de = _pitch_law(law, alpha_cmd, x, aux, phase, M_F0, E, G, u, tab, p, c, tel, tau)
+            de = user[10](alpha_cmd, x, aux, phase, M_F0, E, G, u, tab, p, c, tel, tau)
     u[Cmd.delta_e_cmd] = de

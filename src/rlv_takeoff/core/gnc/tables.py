@@ -3,7 +3,7 @@ table of breakpoints with rows of values (the open-loop schedules, the TLC bandw
 the baseline gain tables), and a series on a uniform grid (the nominal trajectory, the MPC
 preview)."""
 
-import numpy as np
+import math
 
 from rlv_takeoff.core._jit import njit
 
@@ -11,9 +11,33 @@ from rlv_takeoff.core._jit import njit
 @njit
 def table_at(tab, off, n, row, s):
     """Row ``row`` (1, 2, ...) of the table at tab[off:] (n breakpoints, then a row of n values
-    per row) at ``s``."""
+    per row) at ``s``: ``np.interp``'s arithmetic to the bit (its edge cases included), on the
+    scalar and the table in place, with none of the arrays it would allocate every call."""
     o, k = int(off), int(n)
-    return np.interp(s, tab[o : o + k], tab[o + row * k : o + (row + 1) * k])
+    v = o + row * k
+    if math.isnan(s):
+        return s
+    if s < tab[o]:
+        return tab[v]
+    if s > tab[o + k - 1]:
+        return tab[v + k - 1]
+    lo, hi = 0, k - 1  # the last breakpoint j with x_j <= s, by bisection
+    while lo < hi:
+        mid = (lo + hi + 1) // 2
+        if tab[o + mid] <= s:
+            lo = mid
+        else:
+            hi = mid - 1
+    j = lo
+    if j == k - 1 or tab[o + j] == s:
+        return tab[v + j]
+    slope = (tab[v + j + 1] - tab[v + j]) / (tab[o + j + 1] - tab[o + j])
+    r = slope * (s - tab[o + j]) + tab[v + j]
+    if math.isnan(r):  # as numpy: try from the other end, then a flat segment's value
+        r = slope * (s - tab[o + j + 1]) + tab[v + j + 1]
+        if math.isnan(r) and tab[v + j] == tab[v + j + 1]:
+            r = tab[v + j]
+    return r
 
 
 @njit

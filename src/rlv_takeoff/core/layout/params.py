@@ -308,8 +308,8 @@ class Mode(IntEnum):
 
 class Pitch(IntEnum):
     """The pitch controller (``Par.pitch_ctrl``; ``control.pitch`` by its name in lower case).
-    Each member is a law of ``gnc.control``'s dispatch and an entry of the shell's registry
-    (``design.controllers``)."""
+    Each member is a law of ``gnc.laws.PITCH_LAWS`` (or the user's) and an entry of the shell's
+    registry (``design.controllers``)."""
 
     MPC = 0
     IMPC = 1

@@ -8,8 +8,8 @@ import math
 
 import numpy as np
 
-from rlv_takeoff.core._jit import njit
-from rlv_takeoff.core.gnc.control import controller, known_laws
+from rlv_takeoff.core._jit import njit, njit_inline
+from rlv_takeoff.core.gnc.laws import known_laws
 from rlv_takeoff.core.gnc.mpc import controller_memory_size
 from rlv_takeoff.core.gnc.sensors import measure, measured_arrays, sample, truths
 from rlv_takeoff.core.gnc.user import active as user_active
@@ -65,7 +65,7 @@ def _log_event(events, n_ev, j, t, x, aux):
     return n_ev
 
 
-@njit
+@njit_inline
 def _ideal_rotation(t, x, u, d, p, aux, events, n_ev):
     """In the ideal-attitude mode the nose wheel leaves the runway when the command asks for
     more than the ground attitude (the attitude loop is assumed able to do it)."""
@@ -75,7 +75,7 @@ def _ideal_rotation(t, x, u, d, p, aux, events, n_ev):
     return n_ev
 
 
-@njit
+@njit_inline
 def _fire_at_tick(t, x, d, p, g_before, g_after, events, n_ev, aux):
     """Carry out every event whose function was >= 0 before a tick's discrete change and is
     < 0 after it; returns (events recorded, run status)."""
@@ -93,7 +93,7 @@ LOAD_EVENTS = (Ev.nose_wheel_liftoff, Ev.liftoff)
 PASSED_AT_START = (Ev.engine_failure, Ev.V1)
 
 
-@njit
+@njit_inline
 def _fire_negative(which, t, x, u, d, p, g, xdot, aux, events, n_ev):
     """The events of ``which`` whose function is already negative in the state just reached
     fire now, as no later step would see them cross zero: a support load (a re-contact with
@@ -129,48 +129,49 @@ def _override(u, user):
                 u[k] = commands[k]
 
 
-@njit
+@njit_inline
 def _control(t, tick, liftoff_now, x, aux, d, p, tab, c, tel, u, sens, user):
-    """The control laws of a tick (``controller``) on what the sensors measure: the truth
-    itself while every sensor is perfect; then the commands given in their place. ``sens``
-    is (sensor memory, measurements, and the measured copies of x and aux)."""
+    """The control laws of a tick (the run's ``gnc.control.controller``, ``sens[4]``) on what
+    the sensors measure: the truth itself while every sensor is perfect; then the commands
+    given in their place. ``sens`` is (sensor memory, measurements, the measured copies of x
+    and aux, the controller)."""
     if p[Par.sens_on] == 0:
-        controller(t, tick, liftoff_now, x, aux, d, p, tab, c, tel, u, user)
+        sens[4](t, tick, liftoff_now, x, aux, d, p, tab, c, tel, u, user)
     else:
-        mem, y, xm, am = sens
+        mem, y, xm, am = sens[0], sens[1], sens[2], sens[3]
         measure(x, aux, p, tab, mem, y)
         measured_arrays(x, aux, y, xm, am)
-        controller(t, tick, liftoff_now, xm, am, d, p, tab, c, tel, u, user)
+        sens[4](t, tick, liftoff_now, xm, am, d, p, tab, c, tel, u, user)
     _override(u, user)
 
 
-@njit
-def _record_user(row, user):
+@njit_inline
+def _record_user(log, n, user):
     """The user laws' memory (pitch, then lateral) and commands out after the core's columns
-    of a log row, if the log has room for them (the shell names them ``user_*``)."""
-    if row.shape[0] > N_L:
+    of log row n, if the log has room for them (the shell names them ``user_*``)."""
+    if log.shape[1] > N_L:
         k = N_L
         for part in (user[5], user[6], user[4]):
             for v in part:
-                row[k] = v
+                log[n, k] = v
                 k += 1
 
 
-@njit
+@njit_inline
 def _record(log, n, t, x, u, d, aux, c, tel, p, tab, sens, stats, user):
     """Log row n, the measured columns with what the sensors read now (the truth while they
     are perfect), and fold it into the running statistics."""
-    mem, y, _, _ = sens
+    mem, y = sens[0], sens[1]
     if p[Par.sens_on] == 0:
         truths(x, aux, y)
     else:
         measure(x, aux, p, tab, mem, y)
     record(log, n, t, x, u, d, aux, c, tel, p, y)
-    _record_user(log[n], user)
+    _record_user(log, n, user)
     accumulate(stats, log[n])
 
 
-@njit
+@njit_inline
 def _after_events(t, lifted, x, u, d, p, tab, c, tel, g, xdot, aux, events, n_ev, sens, user):
     """What follows the events carried out at t (the run going on), at a step or at a tick:
     the support loads already negative fire, and if the vehicle has lifted off (``lifted``, or
@@ -183,7 +184,7 @@ def _after_events(t, lifted, x, u, d, p, tab, c, tel, g, xdot, aux, events, n_ev
     return n_ev
 
 
-@njit
+@njit_inline
 def _timed_faults(t, x, u, d, p, g, xdot, aux, events, n_ev):
     """The faults due by t, at the start of a step (``integrate.start_faults``), an engine
     failure recorded as its event; ``g`` is re-evaluated after a change. Returns the events
@@ -196,7 +197,7 @@ def _timed_faults(t, x, u, d, p, g, xdot, aux, events, n_ev):
     return n_ev
 
 
-@njit
+@njit_inline
 def _inputs_changed(
     t, x, u, d, p, tab, c, tel, g_before, g, xdot, aux, events, n_ev, log, n_log, sens, stats, user
 ):
@@ -268,18 +269,20 @@ def _part(m, off, j):
     return m[off[j] : off[j + 1]]
 
 
-@njit
-def _parts(m, k, p, law_pitch, law_lateral, commands):
+@njit_inline
+def _parts(m, k, p, law_pitch, law_lateral, pitch, lateral, control, commands):
     """Views of a run's state: (x, u, d, tel, xdot, aux, g, z, stats, c, sens, user); ``sens``
     the sensors' memory, measurements and the measured copies of x and aux; ``user`` the laws
     and their arrays (as ``gnc.control.controller`` reads them) with the commands given in
-    place of the laws' and whether any is."""
+    place of the laws' and whether any is, then the run's built-in pitch and lateral law
+    (``gnc.laws``)."""
     o = segments(p)
     sens = (
         _part(m, o, Seg.sens).reshape(((o[Seg.sens + 1] - o[Seg.sens]) // N_S, N_S)),
         _part(m, o, Seg.y),
         _part(m, o, Seg.xm),
         _part(m, o, Seg.am),
+        control,
     )
     overriding = False
     for v in commands:
@@ -296,6 +299,8 @@ def _parts(m, k, p, law_pitch, law_lateral, commands):
         _part(m, o, Seg.rng).view(np.uint64),
         commands,
         overriding,
+        pitch,
+        lateral,
     )
     return (
         _part(m, o, Seg.x),
@@ -321,7 +326,9 @@ def _stop(k, step, n_log, n_ev, status):
 
 
 @njit
-def start(x0, d0, p, tab, m, k, log, events, law_pitch, law_lateral, commands):
+def start(
+    x0, d0, p, tab, m, k, log, events, law_pitch, law_lateral, pitch, lateral, control, commands
+):
     """Set a run up at brake release (or its initial state) in ``m`` (``segments(p)[-1]``
     floats) and ``k`` (len(Run) + len(Disc) integers): the controllers' first tick, the events
     already due, the first log row. Returns the status (RUNNING, or how the run ended already).
@@ -346,13 +353,19 @@ def start(x0, d0, p, tab, m, k, log, events, law_pitch, law_lateral, commands):
         Filled with the located events.
     law_pitch, law_lateral : ``gnc.user.LAW``
         The user laws (``gnc.user.no_law`` for a channel no user law flies).
+    pitch, lateral : ``gnc.laws.PITCH``, ``gnc.laws.LATERAL``
+        The built-in pitch and lateral law of the run's codes (``gnc.laws.PITCH_LAWS``,
+        ``LATERAL_LAWS``; ``no_pitch``, ``no_lateral`` where none flies).
+    control : ``gnc.control.CONTROLLER``
+        The control laws of a tick, ``gnc.control.controller``: a function argument, so
+        that it is compiled once, not again inside each function of the loop.
     commands : float64 array (len(Cmd),)
         Commands in place of the laws' (NaN: the laws' own).
     """
     m[:] = 0.0
     k[:] = 0
     x, u, d, tel, xdot, aux, g0, z, stats, c, sens, user = _parts(
-        m, k, p, law_pitch, law_lateral, commands
+        m, k, p, law_pitch, law_lateral, pitch, lateral, control, commands
     )
     x[:] = x0
     d[:] = d0
@@ -385,7 +398,9 @@ def start(x0, d0, p, tab, m, k, log, events, law_pitch, law_lateral, commands):
 
 
 @njit
-def advance(m, k, p, tab, log, events, law_pitch, law_lateral, commands, i_stop):
+def advance(
+    m, k, p, tab, log, events, law_pitch, law_lateral, pitch, lateral, control, commands, i_stop
+):
     """Fly the run of (m, k) (``start``) on from its next step up to step ``i_stop`` (not
     flown) or to its end, the laws' commands replaced by those of ``commands`` that are not
     NaN at every control tick; the arrays are as ``start``'s. Returns the status: RUNNING if
@@ -393,7 +408,7 @@ def advance(m, k, p, tab, log, events, law_pitch, law_lateral, commands, i_stop)
     if k[Run.status] != Status.RUNNING:
         return k[Run.status]
     x, u, d, tel, xdot, aux, g0, z, stats, c, sens, user = _parts(
-        m, k, p, law_pitch, law_lateral, commands
+        m, k, p, law_pitch, law_lateral, pitch, lateral, control, commands
     )
     work = np.empty((5, N_X))
     x_new = np.empty(N_X)
@@ -433,13 +448,7 @@ def advance(m, k, p, tab, log, events, law_pitch, law_lateral, commands, i_stop)
         if i % n_ctrl == 0 and i > 0:
             if user_laws:  # where the run is, should a user law raise
                 _stop(k, i, n_log, n_ev, Status.RUNNING)
-            # with perfect sensors the laws themselves, not through _control: every array
-            # handed through a wrapper costs its reference counts, every tick
-            if sensing:
-                _control(t, i // n_ctrl, False, x, aux, d, p, tab, c, tel, u, sens, user)
-            else:
-                controller(t, i // n_ctrl, False, x, aux, d, p, tab, c, tel, u, user)
-                _override(u, user)
+            _control(t, i // n_ctrl, False, x, aux, d, p, tab, c, tel, u, sens, user)
             if c[Ctl.user_fail] != 0:  # the last row shows the state it failed at
                 if n_log < log.shape[0]:
                     _record(log, n_log, t, x, u, d, aux, c, tel, p, tab, sens, stats, user)
@@ -523,13 +532,7 @@ def advance(m, k, p, tab, log, events, law_pitch, law_lateral, commands, i_stop)
         # exact at any log rate; the next free row holds it, and only a logged one is kept
         if n_log >= log.shape[0]:
             return _stop(k, i, n_log, n_ev, Status.log_full)
-        if sensing:
-            _record(log, n_log, (i + 1) * dt, x, u, d, aux, c, tel, p, tab, sens, stats, user)
-        else:  # as at the tick: not through the wrapper
-            record(log, n_log, (i + 1) * dt, x, u, d, aux, c, tel, p, truths(x, aux, sens[1]))
-            if user_laws:
-                _record_user(log[n_log], user)
-            accumulate(stats, log[n_log])
+        _record(log, n_log, (i + 1) * dt, x, u, d, aux, c, tel, p, tab, sens, stats, user)
         if (log_every > 0 and (i + 1) % log_every == 0) or i == n_steps - 1:
             n_log += 1
     if min(i_stop, n_steps) < n_steps:
@@ -538,14 +541,19 @@ def advance(m, k, p, tab, log, events, law_pitch, law_lateral, commands, i_stop)
 
 
 @njit
-def advance_many(m, k, p, tab, log, events, law_pitch, law_lateral, commands, n_ticks):
+def advance_many(
+    m, k, p, tab, log, events, law_pitch, law_lateral, pitch, lateral, control, commands, n_ticks
+):
     """``advance`` each run of a batch (a row of every array: m, k, p, tab, commands; a
     block of log and events) ``n_ticks`` control ticks on, in one call; returns the statuses."""
     status = np.empty(m.shape[0], np.int64)
     for j in range(m.shape[0]):
         n_ctrl = max(1, int(p[j, Par.control_period] / p[j, Par.dt] + 0.5))
         i_stop = k[j, Run.step] + n_ticks * n_ctrl
+        # fmt: off
         status[j] = advance(
-            m[j], k[j], p[j], tab[j], log[j], events[j], law_pitch, law_lateral, commands[j], i_stop
+            m[j], k[j], p[j], tab[j], log[j], events[j], law_pitch, law_lateral, pitch, lateral,
+            control, commands[j], i_stop,
         )
+        # fmt: on
     return status
