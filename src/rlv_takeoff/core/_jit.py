@@ -22,6 +22,9 @@ from pathlib import Path
 from typing import Any
 
 import numba
+from numba import types
+from numba.extending import intrinsic
+from numba.np.arrayobj import make_array
 
 CORE = Path(__file__).parent
 
@@ -105,3 +108,37 @@ njit_reassoc = _compiler(fastmath={"reassoc", "contract"})
 def njit_signature(signature: Any) -> Callable[[Callable[..., Any]], Any]:
     """The core's njit compiled at once for ``signature`` alone (a user law's, ``gnc.user``)."""
     return _compiler(signature)
+
+
+def _as_given(array: Any) -> Any:
+    """``borrowed`` in plain Python (``NUMBA_DISABLE_JIT``): the array itself."""
+    return array
+
+
+@intrinsic
+def _borrowed(typingctx: Any, array: Any) -> Any:
+    """A view of ``array``'s data that holds no reference to it: numba counts no references to
+    it (nothing to count), so a compiled call it is handed to costs no atomic operations. Only
+    for arrays that outlive the view: an argument, a view of one, or a local kept alive past
+    the view's last use."""
+    if not isinstance(array, types.Array):
+        return None
+
+    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+        given = make_array(array)(context, builder, value=args[0])
+        view = make_array(array)(context, builder)
+        context.populate_array(
+            view,
+            data=given.data,
+            shape=given.shape,
+            strides=given.strides,
+            itemsize=given.itemsize,
+            meminfo=None,
+            parent=None,
+        )
+        return view._getvalue()
+
+    return array(array), codegen
+
+
+borrowed = _as_given if numba.config.DISABLE_JIT else _borrowed

@@ -161,7 +161,8 @@ def kernels() -> tuple[numba.core.dispatcher.Dispatcher, numba.core.dispatcher.D
     arguments; the controller too (``compile_controller``), in another process at the same
     time when both must be compiled."""
     announce_compilation()
-    beside = None if all(k.signatures for k, _ in _SIGNATURES) else _compiling_beside()
+    compiled = numba.config.DISABLE_JIT or all(k.signatures for k, _ in _SIGNATURES)
+    beside = None if compiled else _compiling_beside()
     try:
         for kernel, signature in _SIGNATURES:
             _compiled(kernel, signature)

@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from rlv_takeoff.core._jit import njit, njit_inline
+from rlv_takeoff.core._jit import borrowed, njit, njit_inline
 from rlv_takeoff.core.gnc.laws import known_laws
 from rlv_takeoff.core.gnc.mpc import controller_memory_size
 from rlv_takeoff.core.gnc.sensors import measure, measured_arrays, sample, truths
@@ -410,12 +410,28 @@ def advance(
     x, u, d, tel, xdot, aux, g0, z, stats, c, sens, user = _parts(
         m, k, p, law_pitch, law_lateral, pitch, lateral, control, commands
     )
-    work = np.empty((5, N_X))
-    x_new = np.empty(N_X)
-    x_try = np.empty(N_X)
-    g1 = np.empty(N_E)
-    g_try = np.empty(N_E)
-    s_ev = np.empty(N_E)
+    # the step's own arithmetic on borrowed views (``_jit.borrowed``): each array a call hands
+    # over would cost two atomic reference counts, and a step makes over a hundred such calls
+    xb, ub, db, pb, xdotb, auxb = (
+        borrowed(x),
+        borrowed(u),
+        borrowed(d),
+        borrowed(p),
+        borrowed(xdot),
+        borrowed(aux),
+    )
+    logb, cb, telb, statsb = borrowed(log), borrowed(c), borrowed(tel), borrowed(stats)
+    scratch = np.empty(7 * N_X + 3 * N_E + 6 * 3 * 3)  # kept alive to the end (see below)
+    room = borrowed(scratch)
+    work = room[: 5 * N_X].reshape((5, N_X))
+    x_new, x_try = room[5 * N_X : 6 * N_X], room[6 * N_X : 7 * N_X]
+    o_e = 7 * N_X
+    g1, g_try, s_ev = (
+        room[o_e : o_e + N_E],
+        room[o_e + N_E : o_e + 2 * N_E],
+        room[o_e + 2 * N_E : o_e + 3 * N_E],
+    )
+    z_work = room[o_e + 3 * N_E :].reshape((6, 3, 3))
     dt = p[Par.dt]
     n_steps = int(p[Par.t_end] / dt + 0.5)
     n_ctrl = max(1, int(p[Par.control_period] / dt + 0.5))
@@ -426,7 +442,6 @@ def advance(
     timed_faults = p[Par.timed_faults] != 0.0
     user_laws = user_active(p)
     turbulent = p[Par.turb_W20] > 0.0
-    z_work = np.empty((6, 3, 3))
     if i0 == 0 and user[9]:  # the commands of the first tick, which ``start`` flew
         _override(u, user)
         event_values(x, u, d, p, g0, xdot, aux)
@@ -470,14 +485,14 @@ def advance(
         while True:
             # xdot holds the derivative at x (from its event evaluation) unless the attitude
             # itself follows the commands (ideal mode)
-            rk4_step(x, u, d, p, h, x_new, work, aux, xdot, not ideal)
-            event_values(x_new, u, d, p, g1, xdot, aux)
+            rk4_step(xb, ub, db, pb, h, x_new, work, auxb, xdotb, not ideal)
+            event_values(x_new, ub, db, pb, g1, xdotb, auxb)
             s_min = 2.0
             for j in range(N_E):
                 s_ev[j] = 2.0
                 if g0[j] >= 0.0 and g1[j] < 0.0:
                     s_ev[j] = locate_event(
-                        j, x, u, d, p, h, g0[j], g1[j], x_try, work, g_try, xdot, aux
+                        j, xb, ub, db, pb, h, g0[j], g1[j], x_try, work, g_try, xdotb, auxb
                     )
                     s_min = min(s_min, s_ev[j])
             if s_min > 1.0:
@@ -524,7 +539,7 @@ def advance(
         x[State.q1] *= nq
         x[State.q2] *= nq
         x[State.q3] *= nq
-        if not _finite(x):
+        if not _finite(xb):
             return _stop(k, i, n_log, n_ev, Status.non_finite_state)
         if sensing and (i + 1) % n_ctrl == 0:  # the state of the next tick: sample it now,
             sample((i + 1) // n_ctrl, x, aux, p, tab, sens[0])  # so the log shows it there
@@ -532,9 +547,10 @@ def advance(
         # exact at any log rate; the next free row holds it, and only a logged one is kept
         if n_log >= log.shape[0]:
             return _stop(k, i, n_log, n_ev, Status.log_full)
-        _record(log, n_log, (i + 1) * dt, x, u, d, aux, c, tel, p, tab, sens, stats, user)
+        _record(logb, n_log, (i + 1) * dt, xb, ub, db, auxb, cb, telb, pb, tab, sens, statsb, user)
         if (log_every > 0 and (i + 1) % log_every == 0) or i == n_steps - 1:
             n_log += 1
+    scratch[0] = 0.0  # the scratch's last use: its borrowed views are used up to here
     if min(i_stop, n_steps) < n_steps:
         return _stop(k, max(i0, i_stop), n_log, n_ev, Status.RUNNING)
     return _stop(k, n_steps, n_log, n_ev, Status.time_limit)
