@@ -1,8 +1,10 @@
 """Nothing lost, no traceback: what `run` and `reproduce` may replace, staging and swapping,
 Ctrl-C, the outcomes of `run`, and the note before the core is compiled."""
 
+import importlib
 import json
 import os
+import pkgutil
 import shutil
 import socket
 import subprocess
@@ -15,6 +17,8 @@ import pytest
 from typer.testing import CliRunner
 
 import rlv_takeoff.cli.main as cli
+import rlv_takeoff.simulation.flight as flight
+import rlv_takeoff.studies as studies
 import rlv_takeoff.studies.paper as paper
 from fake_run import COLUMNS, fake_result
 from rlv_takeoff import load_results, write_results
@@ -24,6 +28,12 @@ from rlv_takeoff.files.results import MANIFEST, OWNER, OutputPathError, check_ou
 runner = CliRunner()
 
 SIMULATE = "rlv_takeoff.simulation.flight.simulate"  # what the commands fly
+# every study imported now: the commands import theirs when they run, and a module first
+# imported while a test replaces ``simulate`` would keep the replacement after the test
+STUDIES = [
+    importlib.import_module(found.name)
+    for found in pkgutil.walk_packages(studies.__path__, f"{studies.__name__}.")
+]
 
 
 def snapshot(folder: Path) -> dict[str, bytes]:
@@ -42,13 +52,15 @@ def old_results(folder: Path) -> Path:
 
 @pytest.fixture
 def no_simulation(monkeypatch):
-    """Fail the test if anything is simulated."""
+    """Fail the test if anything is simulated: ``simulate`` refused in every module that flies
+    it (``STUDIES``)."""
 
     def refuse(*args, **kwargs):
         raise AssertionError("simulated before checking the output path")
 
-    monkeypatch.setattr(SIMULATE, refuse)
-    monkeypatch.setattr(paper, "simulate", refuse)  # the scenarios of reproduce
+    for module in [m for name, m in sys.modules.items() if name.startswith("rlv_takeoff.")]:
+        if getattr(module, "simulate", None) is flight.simulate:
+            monkeypatch.setattr(module, "simulate", refuse)
 
 
 def one_error_line(result) -> str:
