@@ -24,9 +24,12 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python -m pip install --quiet -e ".[test,bench]"
+	$(BIN)/python benchmarks/performance_doc.py --begin
 	$(BIN)/python benchmarks/bench.py
+	$(BIN)/python benchmarks/kernel_bench.py
 	$(BIN)/python benchmarks/campaign_bench.py
 	$(BIN)/python benchmarks/open_loop_bench.py
+	$(BIN)/python benchmarks/performance_doc.py --end
 
 clean:  # also this checkout's compiled core, not other checkouts' (docs/cli.md: the compilation cache)
 	-test ! -x $(BIN)/python || $(BIN)/python -c "from rlv_takeoff.core.entry import remove_caches; remove_caches()"

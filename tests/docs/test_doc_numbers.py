@@ -148,8 +148,8 @@ QUOTES = (
         "README.md",
         r"one call of about (\d+) ms on a 2-core machine, a real-time factor ([\d.]+) times",
         lambda: (
-            performance(r"the closed-loop run takes \*\*([\d.]+) ms\*\*"),
-            performance(r"ours / JSBSim ([\d.]+)×\*\*"),
+            performance(r"\| closed-loop `nominal` takeoff[^|]*\| \*\*([\d.]+) ms\*\*"),
+            performance(r"\| ours / JSBSim[^|]*\| \*\*([\d.]+)×\*\*"),
         ),
     ),
     # docs/scenario.md
