@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import math
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -90,10 +92,10 @@ def test_several_keys_at_once_and_the_base_left_as_it_was(base):
         Overrides(scenario, vehicle, packed, ("runway.mu",))
 
 
-def _job(**run):
+def _job(**sections):
     scenario, _ = load_scenario("nominal")
-    if run:
-        scenario = override(scenario, run=run)
+    if sections:
+        scenario = override(scenario, **sections)
     return Job(job_scenario(validate_scenario(scenario)[0]), "fast", 7, 60.0, core_digest())
 
 
@@ -136,7 +138,7 @@ def test_a_case_from_the_packed_base_is_the_row_simulate_gives(monkeypatch):
 
 
 def test_a_key_that_changes_the_design_flies_its_own_scenario(monkeypatch):
-    job = _job(t_end_s=3.0)
+    job = _job(run={"t_end_s": 3.0})
     inputs = {"runway.mu": 0.03, "uncertainty.lift": 1.02}
     expected = run_case(job, base_of(job), 0, inputs)
     _same_row(case_row(job, 0, inputs), expected)
@@ -145,7 +147,7 @@ def test_a_key_that_changes_the_design_flies_its_own_scenario(monkeypatch):
 
 
 def test_a_case_that_raises_from_the_packed_base_is_a_row(monkeypatch):
-    job = _job(t_end_s=1.0)
+    job = _job(run={"t_end_s": 1.0})
 
     def boom(packed):
         raise FloatingPointError("in the kernel")
@@ -188,3 +190,23 @@ def test_the_kept_cases_fly_on_the_warm_workers_and_the_report_tells_its_parts(
     parts = steps[-1][2]
     assert steps[:3] == [("kept cases", 0, 2), ("kept cases", 1, 2), ("kept cases", 2, 2)]
     assert steps[3:] == [("report", done, parts) for done in range(parts + 1)] and parts >= 4
+
+
+def test_a_base_whose_nominal_cannot_be_designed_is_a_row_of_that_reason():
+    job = _job(nominal={"V_R_mps": 10.0})  # below the speed that lifts the nose wheel
+    inputs = {"uncertainty.lift": 1.02}
+    row = case_row(job, 1, inputs)
+    assert row["status"] == "nominal_design_failed" and "nominal design:" in row["failure_reason"]
+    _same_row(row, run_case(job, base_of(job), 1, inputs))
+
+
+def test_a_worker_starts_without_the_parents_libraries():
+    """What a worker imports to fly its cases: no tables, figures or statistics (pandas and
+    pyarrow come with the kept cases' folders, after its cases)."""
+    heavy = ("pandas", "pyarrow", "matplotlib", "SALib", "scipy.stats", "distributed")
+    code = (
+        "import sys, rlv_takeoff.studies.campaign.execute\n"
+        f"print([m for m in {heavy!r} if m in sys.modules])"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.strip() == "[]"

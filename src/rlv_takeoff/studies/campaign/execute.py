@@ -21,7 +21,6 @@ from threadpoolctl import threadpool_limits
 
 from rlv_takeoff.config import ConfigError, override
 from rlv_takeoff.core._jit import core_digest
-from rlv_takeoff.files.results import write_results
 from rlv_takeoff.simulation.flight import simulate
 from rlv_takeoff.studies.campaign.cases import (
     CRASHED,
@@ -64,6 +63,8 @@ KeepSeries = Callable[[list[Kept], Told], None]
 
 def write_series(job: Job, kept: Kept) -> None:
     """Fly a kept case with its time series into its results folder (Parquet only)."""
+    from rlv_takeoff.files.results import write_results  # pandas: a worker's after its cases
+
     case, inputs, folder = kept
     write_results(series(job, case, inputs), folder, csv=False)
 
@@ -90,10 +91,10 @@ def _worker_main(conn: Connection, job: Job) -> None:
     """A persistent worker: warm up, then run the chunks it is sent, a row per case."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
     limit_blas()
-    try:  # loads the compiled core, designs and packs the base (one step of it flown)
-        packed_base(job)
-        base = metrics_base(job)
-        simulate(override(base, run={"t_end_s": base.run.dt_s}))
+    try:  # loads the compiled core, designs and packs the base (else flies a step of it)
+        if packed_base(job).prepared is None:
+            base = metrics_base(job)
+            simulate(override(base, run={"t_end_s": base.run.dt_s}))
     except Exception:  # the cases will say it: each is an 'error' row
         pass
     conn.send("ready")
