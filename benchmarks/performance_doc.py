@@ -183,8 +183,10 @@ def load(folder: Path = HERE) -> Run:
     if "files" not in marks:
         raise DocError(f"{folder / STAMP}: a run begun, never ended: run make bench")
     read: dict[str, Read | None] = {}
-    for name in RUN_FILES:
+    for name, (bench, needed) in RUN_FILES.items():
         path, digest = folder / name, marks["files"].get(name)
+        if needed and digest is None:
+            raise DocError(f"{path}: not in the run stamped in {STAMP}: run {bench}, then --end")
         if path.exists() != (digest is not None) or (digest and _digest(path) != digest):
             raise DocError(
                 f"{path}: not the file of the run stamped in {STAMP} ({marks['ended']}): "
@@ -193,7 +195,7 @@ def load(folder: Path = HERE) -> Run:
         read[name] = Read(_json(path), f"benchmarks/{name}") if digest else None
     suite = folder / TEST_SUITE
     bench, campaign = read["results.json"], read["campaign_results.json"]
-    assert bench is not None and campaign is not None  # needed: stamp() made sure
+    assert bench is not None and campaign is not None  # needed: checked above
     return Run(
         stamp=Read(marks, f"benchmarks/{STAMP}"),
         bench=bench,

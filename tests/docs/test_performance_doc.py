@@ -109,6 +109,11 @@ def test_a_file_of_another_run_is_refused(pd, tmp_path):
     (tmp_path / "kernel_results.json").write_text(json.dumps(KERNEL))  # after the stamp
     with pytest.raises(pd.DocError, match=r"kernel_results.json: not the file of the run"):
         pd.load(tmp_path)
+    marks = json.loads((tmp_path / pd.STAMP).read_text())
+    del marks["files"]["campaign_results.json"]
+    (tmp_path / pd.STAMP).write_text(json.dumps(marks))
+    with pytest.raises(pd.DocError, match=r"campaign_results.json: not in the run stamped"):
+        pd.load(tmp_path)
 
 
 def test_a_file_written_before_the_run_began_is_not_stamped(pd, tmp_path):
