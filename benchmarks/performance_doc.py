@@ -439,8 +439,12 @@ def campaign_rows(c: Read) -> Iterator[Row]:
 
 def suite_rows(t: Read | None) -> Iterator[Row]:
     """`make test` and `make test-fast` as test_suite_bench.py timed them, a run of their own."""
-    for key, target, cache in (("test", MAKE_TEST, "cold"), ("test_fast", MAKE_TEST_FAST, "warm")):
-        name = f"`make {key.replace('_', '-')}`, a fresh clone, {cache} compilation cache"
+    commands = (
+        ("test", MAKE_TEST, "a fresh clone, cold compilation cache"),
+        ("test_fast", MAKE_TEST_FAST, "the same clone after it, warm compilation cache"),
+    )
+    for key, target, how in commands:
+        name = f"`make {key.replace('_', '-')}`, {how}"
         if t is None:
             yield Row(
                 name,
@@ -455,8 +459,8 @@ def suite_rows(t: Read | None) -> Iterator[Row]:
             f"{r['wall_s'] / 60:.1f} min (pytest {r['pytest_s'] / 60:.1f} min: "
             f"{r['passed']} passed, {r['failed']} failed, {r['skipped']} skipped; its own run: "
             f"{t['ended'][:10]}, commit {m['commit']}, {m['cores']} cores of {m['cpu']})",
-            f"with the tests, {r['pytest_s'] / max(r['passed'], 1):.2f} s each on "
-            f"{t['jobs']} workers (pytest-xdist, `JOBS`)",
+            f"with the tests ({r['passed']}) and the workers (`JOBS`, pytest-xdist): "
+            f"{r['pytest_s'] / max(r['passed'], 1):.2f} s of pytest's wall a test",
             target,
             r["wall_s"] / 60,
             f"exit status {r['returncode']}" if r["returncode"] else None,
