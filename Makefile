@@ -1,11 +1,19 @@
 # make demo: create .venv if missing, install, reproduce the paper into results/.
-# make test: lint, format check, type check and the test suite (slow tests included).
+# make test: lint, format check, type check and the whole test suite (slow tests included) on
+#   JOBS pytest-xdist workers, both cores here; the first worker to fly compiles the core, once,
+#   and the others wait for it and load it (tests/conftest.py). CI runs it (.ci/run).
+# make test-fast: the edit loop: the same checks, then every test not marked slow (no whole
+#   reproduce, campaign, benchmark, docs' examples) on JOBS workers; under 2 min once the
+#   compiled core is in the cache (the first test that flies after a core edit compiles it).
 PY ?= python3
+JOBS ?= 2
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test bench clean
+PYTEST := $(BIN)/python -m pytest -q -n $(JOBS) --dist loadgroup
+
+.PHONY: demo lint test test-fast bench clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -16,11 +24,16 @@ $(STAMP): pyproject.toml
 demo: $(STAMP)
 	$(BIN)/rlv-takeoff reproduce --out results
 
-test: $(STAMP)
+lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks
 	$(BIN)/ruff format --check src tests benchmarks
 	$(BIN)/mypy
-	$(BIN)/python -m pytest -q
+
+test: lint
+	$(PYTEST)
+
+test-fast: lint
+	$(PYTEST) -m "not slow"
 
 bench: $(STAMP)
 	$(BIN)/python -m pip install --quiet -e ".[test,bench]"
