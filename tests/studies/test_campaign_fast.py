@@ -137,6 +137,40 @@ def test_a_case_from_the_packed_base_is_the_row_simulate_gives(monkeypatch):
         _same_row(case_row(job, case, inputs), slow[case])
 
 
+EVERY = {  # a value of each array key, the base's own for none
+    "uncertainty.lift": 1.03,
+    "uncertainty.drag": 0.98,
+    "uncertainty.pitch_moment": 1.05,
+    "uncertainty.thrust": 1.01,
+    "uncertainty.mass": 1.02,
+    "ground_effect.delta": 0.1,
+    "ground_effect.H_ge_m": 18.0,
+    "wind.speed_mps": 3.0,
+    "wind.from_deg": 30.0,
+    "wind.shear_z0_m": 0.05,
+    "wind.crosswind_mps": 2.0,
+    "wind.crosswind_onset_H_m": 15.0,
+    "wind.gust.amplitude_mps": 2.0,
+    "wind.gust.length_m": 40.0,
+    "wind.gust.start_X_m": 800.0,
+    "wind.turbulence_seed": 5,
+    "initial.X_m": 10.0,
+    "initial.Y_m": 0.5,
+    "initial.yaw_deg": 0.5,
+    "runway.length_m": 4000.0,
+    "sensors.seed": 9,
+}
+
+
+def test_every_array_key_at_once_flies_the_row_simulate_gives(monkeypatch):
+    assert sorted(EVERY) == sorted(ARRAY_KEYS)
+    job = _job(wind={"turbulence": "light"}, sensors={"V": {"noise_mps_per_rtHz": 0.01}})
+    expected = run_case(job, base_of(job), 0, EVERY)
+    assert expected["status"] not in cases.NOT_SIMULATED
+    monkeypatch.setattr(cases, "simulate", lambda scenario: 1 / 0)
+    _same_row(case_row(job, 0, EVERY), expected)
+
+
 def test_a_key_that_changes_the_design_flies_its_own_scenario(monkeypatch):
     job = _job(run={"t_end_s": 3.0})
     inputs = {"runway.mu": 0.03, "uncertainty.lift": 1.02}
