@@ -411,11 +411,11 @@ def _field_check(key: str) -> Any:
     return TypeAdapter(info.rebuild_annotation(), config=config)
 
 
-def _replaced(model: Any, key: str, value: Any) -> Any:
+def replaced(model: Any, key: str, value: Any) -> Any:
     """``model`` with the dotted ``key`` set to ``value``: copies along its path, unvalidated
-    (``Overrides`` checks the value)."""
+    (the caller checks the value: ``Overrides``, the environments' dispersions)."""
     head, _, rest = key.partition(".")
-    inner = value if not rest else _replaced(getattr(model, head), rest, value)
+    inner = value if not rest else replaced(getattr(model, head), rest, value)
     return model.model_copy(update={head: inner})
 
 
@@ -470,7 +470,7 @@ class Overrides:
                 raise ConfigError(describe(exc.errors(), origin, tuple(key.split(".")))) from None
             for member in self._par[key]:
                 p[member] = si(key, value)
-            s = _replaced(s, key, value)
+            s = replaced(s, key, value)
         for table, rows, off in self._normals.values():
             if rows:
                 width = NORMALS[table][1]

@@ -19,7 +19,7 @@ from rlv_takeoff.config import Scenario, Vehicle
 from rlv_takeoff.config.consistency import filled
 from rlv_takeoff.config.keys import value_at
 from rlv_takeoff.core import layout as lay
-from rlv_takeoff.design.pack import Packed, initial_state, si, standard_normals
+from rlv_takeoff.design.pack import Packed, initial_state, replaced, si, standard_normals
 
 # keys packed into the parameters p as they are (a ``Par`` member declared with the key; an
 # angle in radians); the crosswind sets whether the wind blows at the start too
@@ -147,16 +147,8 @@ class Dispersal:
         # wind blows at the start
         s = self._scenario
         for key in (*STATE_KEYS, "wind.crosswind_mps"):
-            s = _replaced(s, key, values[key])
+            s = replaced(s, key, values[key])  # within its bounds: ``Spread``
         return initial_state(filled(s, self._vehicle), self._vehicle)
-
-
-def _replaced(model: Any, key: str, value: float) -> Any:
-    """``model`` with the dotted ``key`` set to ``value`` (copies along its path, unvalidated:
-    the value is within its bounds, ``Spread``)."""
-    head, _, rest = key.partition(".")
-    inner = value if not rest else _replaced(getattr(model, head), rest, value)
-    return model.model_copy(update={head: inner})
 
 
 def markdown(spreads: Sequence[Spread] = SPREADS) -> str:
