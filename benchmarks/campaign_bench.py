@@ -1,12 +1,14 @@
 """Campaign benchmark: `python benchmarks/campaign_bench.py [--runs 2000] [--workers 2] [--extras]`.
 
-Side by side in one process, on the built-in `paper-dispersion` campaign:
+Side by side in one run, on the built-in `paper-dispersion` campaign:
 
-- the whole campaign as `rlv-takeoff campaign run` runs it (the public `run_campaign`: workers
-  started, every case, the kept cases' time series, the report) on ``--workers`` processes, in
-  takeoffs per second, with the time after the last case (kept cases, report) on its own;
-- a sequential loop of `simulate()` over distinct cases of the same campaign in this process
-  (the ratio of the two is the campaign's speed-up);
+- the whole campaign as `rlv-takeoff campaign run` runs it (the public `run_campaign` in a new
+  process: its imports, the workers started, every case, the kept cases' time series, the
+  report) on ``--workers`` processes, in takeoffs per second, with the time after the last case
+  (kept cases, report) on its own;
+- a sequential loop of `simulate()` over distinct cases of the same campaign in this process,
+  half of it before the campaign and half after (the ratio of the two is the campaign's
+  speed-up);
 - one case's time split: the compiled kernel against the rest, for a case flown from the packed
   base (what a worker does) and for a case `simulate`d as a scenario of its own (what a worker
   did before, and still does for a key that changes the design).
@@ -42,9 +44,17 @@ from rlv_takeoff.studies.campaign import cases, load_spec
 from rlv_takeoff.studies.campaign.runner import job_of
 from rlv_takeoff.studies.campaign.sampling import case_inputs
 from rlv_takeoff.studies.campaign.spec import Campaign, resolve
-from rlv_takeoff.views.campaign import run_campaign
 
 CAMPAIGN = "paper-dispersion"
+WHOLE = """import json, sys, time
+t0 = time.perf_counter()
+from rlv_takeoff import run_campaign
+stamps = []
+def progress(tick):
+    stamps.append((time.perf_counter() - t0, tick.what, tick.done, tick.total))
+run_campaign(sys.argv[1], sys.argv[2], progress=progress, **json.loads(sys.argv[3]))
+print(json.dumps({"wall_s": time.perf_counter() - t0, "stamps": stamps}))
+"""
 MEMORY = """import json, resource, sys
 from rlv_takeoff.studies.campaign import run_campaign
 run_campaign(sys.argv[1], sys.argv[2])
@@ -149,17 +159,22 @@ def split(c: Campaign, n: int) -> dict[str, Any]:
 
 
 def whole(c: Campaign, workers: int, **how: Any) -> dict[str, float]:
-    """The whole campaign with its report, as the command runs it: takeoffs per second, the
-    cases' part (start to the last case) and the part after them (kept cases, report)."""
-    stamps: list[tuple[float, str, int, int | None]] = []
-
-    def progress(tick: Any) -> None:
-        stamps.append((time.perf_counter(), tick.what, tick.done, tick.total))
-
+    """The whole campaign with its report, as the command runs it, in a new process (whose
+    workers, spawned, import only what a worker needs: this one's imports would be theirs):
+    takeoffs per second, the cases' part (start to the last case) and the part after them
+    (kept cases, report)."""
     with tempfile.TemporaryDirectory() as tmp:
-        t0 = time.perf_counter()
-        run_campaign(c, Path(tmp) / "out", workers=workers, progress=progress, **how)
-        t_end = time.perf_counter()
+        spec = Path(tmp) / "spec.toml"
+        spec.write_text(tomli_w.dumps(c.document()))
+        options = json.dumps({"workers": workers, **how})
+        done = subprocess.run(
+            [sys.executable, "-c", WHOLE, str(spec), str(Path(tmp) / "out"), options],
+            check=True,
+            capture_output=True,
+            text=True,
+        )
+    flown = json.loads(done.stdout)
+    stamps, wall = flown["stamps"], flown["wall_s"]
     last = max(t for t, what, done, total in stamps if what == "cases" and done == total)
     first = min(t for t, what, done, _ in stamps if what == "cases" and done > 0)
     steps = {
@@ -168,11 +183,11 @@ def whole(c: Campaign, workers: int, **how: Any) -> dict[str, float]:
         for what in ("kept cases", "report")
     }
     return {
-        "wall_s": t_end - t0,
-        "takeoffs_per_s": c.n_cases / (t_end - t0),
-        "to_first_chunk_s": first - t0,
-        "cases_s": last - t0,
-        "after_last_case_s": t_end - last,
+        "wall_s": wall,
+        "takeoffs_per_s": c.n_cases / wall,
+        "to_first_chunk_s": first,
+        "cases_s": last,
+        "after_last_case_s": wall - last,
         "kept_cases_s": steps["kept cases"],
         "report_s": steps["report"],
     }
@@ -229,10 +244,12 @@ def main() -> None:
     c = campaign(args.runs)
     results: dict[str, Any] = {"campaign": CAMPAIGN, "runs": args.runs, "workers": args.workers}
     results["core"] = core_digest()
+    # the loop half before the campaign and half after it: a shared machine's load moves
+    loop = [sequential(c, args.sequential // 2)]
     results["whole_campaign"] = best(args.repeat, lambda: whole(c, args.workers), "wall_s")
-    results["sequential_simulate"] = best(
-        args.repeat, lambda: sequential(c, args.sequential), "wall_s"
-    )
+    loop.append(sequential(c, args.sequential - args.sequential // 2))
+    wall = sum(part["wall_s"] for part in loop)
+    results["sequential_simulate"] = {"wall_s": wall, "takeoffs_per_s": args.sequential / wall}
     results["whole_over_sequential"] = (
         results["whole_campaign"]["takeoffs_per_s"]
         / results["sequential_simulate"]["takeoffs_per_s"]
