@@ -7,8 +7,10 @@ progress rate stops at the last case."""
 
 from __future__ import annotations
 
+import contextlib
 import os
 import socket
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -79,10 +81,14 @@ def spec(tmp_path: Path) -> Path:
     return path
 
 
-def free_port() -> int:
+@contextlib.contextmanager
+def unreachable_address() -> Iterator[str]:
+    """A loopback address nothing listens on while the test runs: its port bound here but not
+    listening, so a connection is refused and no other process (a dask cluster of another
+    pytest-xdist worker) can take the port meanwhile, as it could a port found free and let go."""
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+        yield f"tcp://127.0.0.1:{s.getsockname()[1]}"
 
 
 # ---------------------------------------------------------------- a key that changes nothing --
@@ -162,11 +168,11 @@ def test_a_scheduler_that_is_no_address_is_refused_before_anything_is_made(tmp_p
 
 def test_an_unreachable_scheduler_is_refused_and_leaves_nothing(tmp_path, spec, monkeypatch):
     monkeypatch.setattr(execute, "CONNECT_TIMEOUT_S", 0.5)
-    address = f"tcp://127.0.0.1:{free_port()}"
-    line = refused(
-        tmp_path, ["run", str(spec), "--out", str(tmp_path / "out"), "--scheduler", address]
-    )
-    assert f"--scheduler {address}: no dask scheduler to reach there" in line
+    with unreachable_address() as address:
+        line = refused(
+            tmp_path, ["run", str(spec), "--out", str(tmp_path / "out"), "--scheduler", address]
+        )
+        assert f"--scheduler {address}: no dask scheduler to reach there" in line
 
 
 @pytest.mark.skipif(not Path("/proc/self").is_dir(), reason="needs Linux /proc")
