@@ -3,8 +3,9 @@
 #   JOBS pytest-xdist workers, both cores here; the first worker to fly compiles the core, once,
 #   and the others wait for it and load it (tests/conftest.py). CI runs it (.ci/run).
 # make test-fast: the edit loop: the same checks, then every test not marked slow (no whole
-#   reproduce, campaign, benchmark, docs' examples) on JOBS workers; under 2 min once the
-#   compiled core is in the cache (the first test that flies after a core edit compiles it).
+#   reproduce, campaign, benchmark, docs' examples) on JOBS workers, for a compiled core in
+#   the cache (the first test that flies after a core edit compiles it). Their wall times:
+#   docs/performance.md (benchmarks/test_suite_bench.py).
 PY ?= python3
 JOBS ?= 2
 VENV := .venv
