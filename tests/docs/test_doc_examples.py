@@ -5,8 +5,9 @@ Fenced blocks carry a language: ``sh`` blocks are run line by line in a shell (a
 (their ``assert`` lines are the stated outcome), ``toml`` blocks must be valid scenario files,
 ``text`` blocks are output and not run. The blocks of one file share a fresh working folder and
 run in order, so a later block can use what an earlier one wrote. Not run here: ``make`` lines
-(the set-up commands, which CI itself runs) and ``rlv-takeoff bench`` (minutes;
-``test_run_safety.py`` runs the benchmark with fewer repeats).
+(the set-up commands, which CI itself runs), ``rlv-takeoff bench`` (minutes;
+``test_run_safety.py`` runs the benchmark with fewer repeats) and the scripts of
+``benchmarks/`` (minutes, from a checkout; ``test_performance_doc.py`` runs the doc's own).
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ ROOT = Path(__file__).parents[2]
 DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 FENCE = re.compile(r"^```(\w*)\n(.*?)^```", re.S | re.M)
 EXIT = re.compile(r"#\s*exit (\d+)")
-NOT_RUN = ("make ", "rlv-takeoff bench")
+NOT_RUN = ("make ", "rlv-takeoff bench", "python benchmarks/")
 LANGUAGES = ("sh", "python", "toml", "text")
 
 

@@ -1,6 +1,7 @@
 """The command line and the configuration errors a user can make."""
 
 import json
+import re
 import tomllib
 from pathlib import Path
 
@@ -360,9 +361,15 @@ def test_the_help_of_force_names_the_other_commands_of_each(command):
 
 
 def test_the_help_of_bench_cold_gives_the_time_of_the_announced_compilation():
+    """The time the notice states is the first result with an empty cache that `make bench`
+    measured (benchmarks/results.json), to the nearest 5 s."""
     from rlv_takeoff.core.entry import COMPILE_TIME
 
-    assert COMPILE_TIME in _help("bench", "cold") and "1.5 min" in COMPILE_TIME
+    assert COMPILE_TIME in _help("bench", "cold")
+    results = Path(__file__).parents[2] / "benchmarks" / "results.json"
+    measured = json.loads(results.read_text())["first_compilation_s"]
+    stated = re.fullmatch(r"about (\d+) s on 2 cores", COMPILE_TIME)
+    assert stated and int(stated[1]) == 5 * round(measured / 5), (COMPILE_TIME, measured)
 
 
 @pytest.mark.parametrize("X_stop_m", [None, 2950.0])

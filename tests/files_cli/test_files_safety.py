@@ -462,7 +462,7 @@ def test_the_compilation_is_announced_once_when_the_cache_is_empty(tmp_path, mon
     kernel.announce_compilation()
     kernel.announce_compilation()
     assert capsys.readouterr().err == (
-        f"compiling the numerical core, once, about 1.5 min on 2 cores (cache: {here})\n"
+        f"compiling the numerical core, once, {kernel.COMPILE_TIME} (cache: {here})\n"
     )
 
 
@@ -542,7 +542,7 @@ def test_an_unwritable_numba_cache_dir_falls_back_to_the_default_and_says_so(tmp
     assert where.parent.parent == tmp_path / "xdg" / "rlv_takeoff", where
     assert where.parent.name.startswith("checkout-") and where.name.startswith("numba-")
     assert done.stderr == (
-        "compiling the numerical core, once, about 1.5 min on 2 cores "
+        f"compiling the numerical core, once, {kernel.COMPILE_TIME} "
         f"(cache: {where}; NUMBA_CACHE_DIR {afile / 'cache'} is not writable)\n"
     )
 

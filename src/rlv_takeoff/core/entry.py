@@ -29,9 +29,10 @@ from rlv_takeoff.core.gnc.user import LAW, no_law
 from rlv_takeoff.core.layout.user import N_RUN, Run, Seg
 from rlv_takeoff.core.sim.loop import advance, advance_many, segments, start
 
-# how long the first compilation takes (`make bench`, the project's 2-core machine): the loop,
-# and a law a run flies for the first time
-COMPILE_TIME = "about 1.5 min on 2 cores"
+# how long the first result takes with an empty cache (`make bench`, benchmarks/results.json:
+# first_compilation_s, on the project's 2-core machine, a test holds them equal), and a law a
+# run flies for the first time
+COMPILE_TIME = "about 110 s on 2 cores"
 LAW_COMPILE_TIME = "a few seconds"
 EVENTS_FIRST = 64  # room for the events of a run; doubled while a run fills it, up to
 EVENTS_MAX = 4096  # a run with more events than this chatters: it ends ``log_full``
