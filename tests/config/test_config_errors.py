@@ -528,3 +528,11 @@ BASE = load_scenario("nominal")[0]
 @given(PAIRS)
 def test_any_section_override_is_a_scenario_or_one_config_error(pairs):
     _valid_or_one_line(lambda: validate_scenario(override(BASE, **_nested(pairs)))[0])
+
+
+@pytest.mark.parametrize("bad", [[None], [1, 2], [(1,)]])
+def test_a_user_table_that_is_not_a_table_is_one_config_error(bad):
+    """Found by hypothesis: a list that is not (name, value) pairs raised a TypeError."""
+    scenario, _ = load_scenario("nominal")
+    with pytest.raises(ConfigError, match="expects a table of name = value"):
+        override(scenario, control={"user": {"memory": bad}})

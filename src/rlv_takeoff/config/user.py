@@ -83,8 +83,11 @@ class UserLaws(Strict):
     @classmethod
     def _named(cls, value: Any) -> Any:
         """A table name -> value (TOML), kept as (name, value) pairs in its order."""
-        if isinstance(value, tuple):
-            value = dict(value)
+        if isinstance(value, tuple):  # as kept: (name, value) pairs, or not a table at all
+            try:
+                value = dict(value)
+            except (TypeError, ValueError):
+                pass
         if not isinstance(value, dict):
             raise ValueError(f"= {value!r}: expects a table of name = value")
         for name in value:
