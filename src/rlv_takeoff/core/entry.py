@@ -187,14 +187,11 @@ def batch_kernel() -> numba.core.dispatcher.Dispatcher:
 
 def builtin_laws(p: np.ndarray) -> tuple[Any, Any]:
     """The built-in (pitch, lateral) law of the codes of ``p`` (``gnc.laws``: ``no_pitch``,
-    ``no_lateral`` where none flies, as in the ideal-attitude and open-loop modes), each
-    compiled on its first use: a run compiles the laws it flies."""
-    pitch, lateral = no_pitch, no_lateral
-    mode, attitude_given = int(p[lay.Par.mode]), p[lay.Par.ideal_attitude] != 0.0
-    if mode != lay.Mode.OPEN_LOOP and not attitude_given:  # as ``gnc.control.controller``
-        pitch = PITCH_LAWS.get(int(p[lay.Par.pitch_ctrl]), no_pitch)
-        if mode == lay.Mode.CLOSED_LOOP:
-            lateral = LATERAL_LAWS.get(int(p[lay.Par.lat_ctrl]), no_lateral)
+    ``no_lateral`` for a code with none), each compiled on its first use: a run compiles the
+    laws of its codes, whichever of them its mode calls (``gnc.control.controller`` alone
+    decides that)."""
+    pitch = PITCH_LAWS.get(int(p[lay.Par.pitch_ctrl]), no_pitch)
+    lateral = LATERAL_LAWS.get(int(p[lay.Par.lat_ctrl]), no_lateral)
     for law, signature in ((pitch, PITCH), (lateral, LATERAL)):
         if not numba.config.DISABLE_JIT and not law.signatures and not _cached(law):
             message = f"compiling {law.__name__}, once, {LAW_COMPILE_TIME}"
